@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(skytrack VERSION 0.1.0 LANGUAGES CXX)
+
+# Per-target settings only: no global compile flags (see docs/ARCHITECTURE.md).
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+option(SKYTRACK_BUILD_TESTS "Build the unit tests" ON)
+option(SKYTRACK_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SkytrackModule)
+
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs videoio highgui video tracking features2d calib3d)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+if(SKYTRACK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(SKYTRACK_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Where the project's source tree is, for tests that read fixtures and ../shared.
+set(SKYTRACK_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(modules)
+add_subdirectory(apps)

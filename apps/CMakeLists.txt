@@ -1,0 +1,1 @@
+# add_subdirectory(skytrack)  # enabled once the app exists

@@ -1,0 +1,44 @@
+# Helpers that give every module the same shape: one folder, one target with a
+# skytrack:: alias, public headers under include/, tests beside the sources.
+
+function(skytrack_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-deprecated-enum-enum-conversion)
+endfunction()
+
+# skytrack_add_module(NAME name SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+function(skytrack_add_module)
+  cmake_parse_arguments(M "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(skytrack_${M_NAME} ${M_SOURCES})
+  add_library(skytrack::${M_NAME} ALIAS skytrack_${M_NAME})
+  target_include_directories(skytrack_${M_NAME} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(skytrack_${M_NAME} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  skytrack_target_defaults(skytrack_${M_NAME})
+endfunction()
+
+# skytrack_add_test(NAME name SOURCES ... DEPS ...): one gtest executable discovered by CTest.
+# Tests get SKYTRACK_SOURCE_DIR so they can find fixtures and ../shared/datasets.
+function(skytrack_add_test)
+  if(NOT SKYTRACK_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${T_NAME} PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
+  skytrack_target_defaults(${T_NAME})
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# skytrack_add_benchmark(NAME name SOURCES ... DEPS ...): a Google Benchmark executable (not a test).
+function(skytrack_add_benchmark)
+  if(NOT SKYTRACK_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(B "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${B_NAME} ${B_SOURCES})
+  target_link_libraries(${B_NAME} PRIVATE ${B_DEPS} benchmark::benchmark)
+  target_compile_definitions(${B_NAME} PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
+  skytrack_target_defaults(${B_NAME})
+endfunction()

@@ -1,0 +1,9 @@
+skytrack_add_module(NAME io
+  SOURCES src/frame_source.cpp
+  PUBLIC_DEPS skytrack::core opencv_core
+  PRIVATE_DEPS opencv_imgcodecs opencv_videoio
+)
+
+skytrack_add_test(NAME io_test
+  SOURCES test/frame_source_test.cpp
+  DEPS skytrack::io opencv_imgcodecs opencv_videoio)
