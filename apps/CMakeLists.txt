@@ -1,1 +1,1 @@
-# add_subdirectory(skytrack)  # enabled once the app exists
+add_subdirectory(skytrack)

@@ -1,4 +1,9 @@
-# Dependencies point one way: core <- io, vision <- eval <- apps.
-add_subdirectory(core)
-add_subdirectory(io)
-add_subdirectory(vision)
+# Dependencies point one way:
+#   core <- io, detection <- vision <- tinydrone <- eval
+#   core <- estimation, control <- sim <- apps
+# While modules are being added in parallel, a folder is included once it has its CMakeLists.txt.
+foreach(module core io detection vision tinydrone eval estimation control sim)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()

@@ -1,0 +1,9 @@
+add_executable(skytrack
+  main.cpp
+  tracker_registry.cpp
+  track_command.cpp
+  bench_command.cpp
+)
+target_link_libraries(skytrack PRIVATE skytrack::core skytrack::io skytrack::vision CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(skytrack PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
+skytrack_target_defaults(skytrack)

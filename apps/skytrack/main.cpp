@@ -1,0 +1,31 @@
+// skytrack: find, track and follow a target from a drone's camera. See README.md.
+#include <iostream>
+
+#include "commands.hpp"
+#include "skytrack/core/logging.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"skytrack: vision-based target tracking and following for multirotor drones"};
+  app.require_subcommand(1);
+  std::string log_level = "warn";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  skytrack::app::CommandRun run;
+  skytrack::app::add_track_command(app, run);
+  skytrack::app::add_bench_command(app, run);
+  skytrack::app::add_trackers_command(app, run);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  skytrack::configure_logging(log_level);
+  try {
+    return run ? run() : 2;
+  } catch (const std::exception& e) {
+    std::cerr << "skytrack: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,24 @@
+#include <iostream>
+
+#include "commands.hpp"
+
+namespace skytrack::app {
+
+vision::TrackerRegistry make_tracker_registry() {
+  vision::TrackerRegistry registry;
+  vision::register_opencv_trackers(registry);
+  return registry;
+}
+
+void add_trackers_command(CLI::App& app, CommandRun& run) {
+  auto* cmd = app.add_subcommand("trackers", "List the trackers that --tracker accepts");
+  cmd->callback([&run] {
+    run = [] {
+      const auto registry = make_tracker_registry();
+      for (const auto& name : registry.names()) std::cout << name << "\t" << registry.description(name) << "\n";
+      return 0;
+    };
+  });
+}
+
+}  // namespace skytrack::app
