@@ -5,5 +5,6 @@ add_executable(skytrack
   bench_command.cpp
 )
 target_link_libraries(skytrack PRIVATE skytrack::core skytrack::io skytrack::vision CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(skytrack PRIVATE skytrack::eval)
 target_compile_definitions(skytrack PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
 skytrack_target_defaults(skytrack)

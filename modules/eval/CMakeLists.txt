@@ -1,0 +1,19 @@
+skytrack_add_module(NAME eval
+  SOURCES
+    src/ground_truth.cpp
+    src/sequence.cpp
+    src/metrics.cpp
+    src/runner.cpp
+    src/report.cpp
+  PUBLIC_DEPS skytrack::core skytrack::vision opencv_core
+  PRIVATE_DEPS skytrack::io opencv_imgcodecs nlohmann_json::nlohmann_json fmt::fmt
+)
+
+skytrack_add_test(NAME eval_test
+  SOURCES
+    test/ground_truth_test.cpp
+    test/sequence_test.cpp
+    test/metrics_test.cpp
+    test/runner_test.cpp
+    test/report_test.cpp
+  DEPS skytrack::eval skytrack::io opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)

@@ -1,0 +1,98 @@
+#pragma once
+// One-pass-evaluation (OPE) metrics, with pysot's conventions (pysot/toolkit/evaluation/ope_benchmark.py,
+// which reproduce the OTB toolkit: Wu, Lim, Yang, "Object Tracking Benchmark", TPAMI 2015, section 4.1).
+//
+// Per frame, with the ground-truth box g and the tracker's box p (either may be missing):
+//  - IoU = |g ∩ p| / |g ∪ p| on continuous boxes (no +1 pixel), 0 without overlap;
+//  - centre error = |c(g) - c(p)| in pixels, c(b) = (x + w/2, y + h/2);
+//  - normalised centre error (LaSOT, Fan et al. CVPR 2019, eq. 1; pysot eval_norm_precision):
+//    the centre difference divided by the ground truth's width and height per axis;
+//  - Anti-UAV state score (Jiang et al., "Anti-UAV: A Large-Scale Benchmark for Vision-based UAV
+//    Tracking", IEEE T-MM 2021, eq. 1): IoU when the target is present (0 without a prediction);
+//    on an absent frame 1 when the tracker gives no prediction, else 0.
+// A frame where the target is absent or the tracker gives no box is a failure at every threshold of
+// the success and precision curves, and stays in their denominator (UAV123 rule, Mueller et al.
+// ECCV 2016). pysot's success_overlap does the same (IoU -1); its success_error gives absent frames
+// distance -1, which counts as a precision hit (-1 <= d): we count them as misses in every curve, as
+// the UAV123 rule asks, so precision is comparable with success.
+//
+// Per sequence:
+//  - success curve S(t) = share of frames with IoU > t at t = 0, 0.05, ..., 1 (21 thresholds); success
+//    AUC = mean of S over the thresholds (pysot "Success");
+//  - precision curve P(d) = share of frames with centre error <= d at d = 0, 1, ..., 50 px; P(20);
+//  - normalised precision curve N(r) at r = 0, 0.01, ..., 0.5; N(0.2);
+//  - mean centre error over the frames that have both a ground-truth box and a prediction (seed 004,
+//    section 4.1, "average center location error");
+//  - succeeded frames: frames with IoU > 0.5 (seed 004, Table 3: "correctly tracked frames");
+//  - state accuracy = mean state score over all frames.
+
+#include <array>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "skytrack/eval/ground_truth.hpp"
+
+namespace skytrack::eval {
+
+inline constexpr int kSuccessThresholds = 21;         // IoU 0, 0.05, ..., 1
+inline constexpr int kPrecisionThresholds = 51;       // centre error 0, 1, ..., 50 px
+inline constexpr int kNormPrecisionThresholds = 51;   // normalised centre error 0, 0.01, ..., 0.5
+inline constexpr int kPrecisionIndex = 20;            // 20 px (OTB)
+inline constexpr int kNormPrecisionIndex = 20;        // 0.2 (LaSOT)
+inline constexpr double kSucceededIou = 0.5;          // seed 004 Table 3 and PASCAL VOC overlap criterion
+
+// Thresholds computed as numpy.arange computes them (start + i * step), so ties resolve as in pysot.
+constexpr double success_threshold(int i) { return i * 0.05; }
+constexpr double precision_threshold_px(int i) { return static_cast<double>(i); }
+constexpr double norm_precision_threshold(int i) { return i / 100.0; }
+
+double iou(const cv::Rect2d& a, const cv::Rect2d& b);
+cv::Point2d box_centre(const cv::Rect2d& b);
+double centre_error_px(const cv::Rect2d& gt, const cv::Rect2d& pred);
+double normalised_centre_error(const cv::Rect2d& gt, const cv::Rect2d& pred);
+
+// A box usable as a prediction: finite, positive width and height.
+bool is_valid_box(const cv::Rect2d& b);
+
+struct FrameScore {
+  bool gt_present = false;
+  bool predicted = false;
+  double iou = 0.0;                    // valid when gt_present && predicted
+  double centre_error_px = 0.0;        // valid when gt_present && predicted
+  double norm_centre_error = 0.0;      // valid when gt_present && predicted
+  double state_score = 0.0;            // Anti-UAV per-frame score
+  [[nodiscard]] bool both() const { return gt_present && predicted; }
+};
+
+// Scores each frame. gt and pred must have the same length (checked).
+std::vector<FrameScore> score_frames(std::span<const MaybeBox> gt, std::span<const MaybeBox> pred);
+
+struct Metrics {
+  int frames = 0;              // frames evaluated (the denominator)
+  int gt_present_frames = 0;   // frames with a ground-truth box
+  int predicted_frames = 0;    // frames where the tracker gave a box
+  std::array<double, kSuccessThresholds> success{};
+  std::array<double, kPrecisionThresholds> precision{};
+  std::array<double, kNormPrecisionThresholds> norm_precision{};
+  double auc = 0.0;                                 // mean of `success`
+  double precision_20px = 0.0;                      // precision[20]
+  double norm_precision_0_2 = 0.0;                  // norm_precision[20]
+  std::optional<double> mean_centre_error_px;       // none when no frame has both boxes
+  int centre_error_frames = 0;                      // frames the mean centre error is over
+  int succeeded_frames = 0;                         // frames with IoU > 0.5
+  double succeeded_fraction = 0.0;                  // succeeded_frames / frames
+  double state_accuracy = 0.0;                      // Anti-UAV SA
+  double mean_iou = 0.0;                            // mean IoU over all frames (failures count 0)
+};
+
+Metrics summarise(std::span<const FrameScore> frames);
+Metrics compute_metrics(std::span<const MaybeBox> gt, std::span<const MaybeBox> pred);
+
+// The mean over sequences (the benchmark's primary overall figure, as pysot and the OTB toolkit
+// average per-sequence curves): curves, AUC, P@20, NP@0.2, state accuracy, succeeded fraction and
+// mean IoU are averaged with equal weight per sequence; the mean centre error averages the sequences
+// that have one; frame counts are summed.
+Metrics mean_over_sequences(std::span<const Metrics> per_sequence);
+
+}  // namespace skytrack::eval

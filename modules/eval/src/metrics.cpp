@@ -1,0 +1,131 @@
+#include "skytrack/eval/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "skytrack/core/check.hpp"
+
+namespace skytrack::eval {
+
+double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double left = std::max(a.x, b.x);
+  const double right = std::min(a.x + a.width, b.x + b.width);
+  const double top = std::max(a.y, b.y);
+  const double bottom = std::min(a.y + a.height, b.y + b.height);
+  const double inter = std::max(0.0, right - left) * std::max(0.0, bottom - top);
+  const double uni = a.width * a.height + b.width * b.height - inter;
+  if (!(uni > 0.0)) return 0.0;
+  return std::clamp(inter / uni, 0.0, 1.0);
+}
+
+cv::Point2d box_centre(const cv::Rect2d& b) { return {b.x + 0.5 * b.width, b.y + 0.5 * b.height}; }
+
+double centre_error_px(const cv::Rect2d& gt, const cv::Rect2d& pred) {
+  const cv::Point2d d = box_centre(gt) - box_centre(pred);
+  return std::hypot(d.x, d.y);
+}
+
+double normalised_centre_error(const cv::Rect2d& gt, const cv::Rect2d& pred) {
+  const cv::Point2d d = box_centre(gt) - box_centre(pred);
+  // pysot adds 1e-16 to the ground truth's size; ground-truth boxes here always have w, h > 0.
+  return std::hypot(d.x / gt.width, d.y / gt.height);
+}
+
+bool is_valid_box(const cv::Rect2d& b) {
+  return std::isfinite(b.x) && std::isfinite(b.y) && std::isfinite(b.width) && std::isfinite(b.height) && b.width > 0 &&
+         b.height > 0;
+}
+
+std::vector<FrameScore> score_frames(std::span<const MaybeBox> gt, std::span<const MaybeBox> pred) {
+  SKYTRACK_CHECK(gt.size() == pred.size(), "score_frames: ground truth and predictions differ in length");
+  std::vector<FrameScore> out(gt.size());
+  for (std::size_t i = 0; i < gt.size(); ++i) {
+    FrameScore& s = out[i];
+    s.gt_present = gt[i].has_value();
+    s.predicted = pred[i].has_value() && is_valid_box(*pred[i]);
+    if (s.both()) {
+      s.iou = iou(*gt[i], *pred[i]);
+      s.centre_error_px = centre_error_px(*gt[i], *pred[i]);
+      s.norm_centre_error = normalised_centre_error(*gt[i], *pred[i]);
+    }
+    // Anti-UAV state accuracy (T-MM 2021, eq. 1): IoU_t * v_t + p_t * (1 - v_t).
+    s.state_score = s.gt_present ? (s.predicted ? s.iou : 0.0) : (s.predicted ? 0.0 : 1.0);
+  }
+  return out;
+}
+
+Metrics summarise(std::span<const FrameScore> frames) {
+  Metrics m;
+  m.frames = static_cast<int>(frames.size());
+  if (frames.empty()) return m;
+  std::array<int, kSuccessThresholds> s_count{};
+  std::array<int, kPrecisionThresholds> p_count{};
+  std::array<int, kNormPrecisionThresholds> n_count{};
+  double cle_sum = 0.0, state_sum = 0.0, iou_sum = 0.0;
+  for (const auto& f : frames) {
+    m.gt_present_frames += f.gt_present ? 1 : 0;
+    m.predicted_frames += f.predicted ? 1 : 0;
+    state_sum += f.state_score;
+    if (!f.both()) continue;
+    iou_sum += f.iou;
+    for (int i = 0; i < kSuccessThresholds; ++i) s_count[i] += f.iou > success_threshold(i) ? 1 : 0;
+    for (int i = 0; i < kPrecisionThresholds; ++i) p_count[i] += f.centre_error_px <= precision_threshold_px(i) ? 1 : 0;
+    for (int i = 0; i < kNormPrecisionThresholds; ++i) n_count[i] += f.norm_centre_error <= norm_precision_threshold(i) ? 1 : 0;
+    cle_sum += f.centre_error_px;
+    ++m.centre_error_frames;
+    m.succeeded_frames += f.iou > kSucceededIou ? 1 : 0;
+  }
+  const double n = static_cast<double>(m.frames);
+  double auc = 0.0;
+  for (int i = 0; i < kSuccessThresholds; ++i) {
+    m.success[i] = s_count[i] / n;
+    auc += m.success[i];
+  }
+  m.auc = auc / kSuccessThresholds;
+  for (int i = 0; i < kPrecisionThresholds; ++i) m.precision[i] = p_count[i] / n;
+  for (int i = 0; i < kNormPrecisionThresholds; ++i) m.norm_precision[i] = n_count[i] / n;
+  m.precision_20px = m.precision[kPrecisionIndex];
+  m.norm_precision_0_2 = m.norm_precision[kNormPrecisionIndex];
+  if (m.centre_error_frames > 0) m.mean_centre_error_px = cle_sum / m.centre_error_frames;
+  m.succeeded_fraction = m.succeeded_frames / n;
+  m.state_accuracy = state_sum / n;
+  m.mean_iou = iou_sum / n;
+  return m;
+}
+
+Metrics compute_metrics(std::span<const MaybeBox> gt, std::span<const MaybeBox> pred) {
+  const auto scores = score_frames(gt, pred);
+  return summarise(scores);
+}
+
+Metrics mean_over_sequences(std::span<const Metrics> per_sequence) {
+  Metrics m;
+  if (per_sequence.empty()) return m;
+  const double n = static_cast<double>(per_sequence.size());
+  double cle_sum = 0.0;
+  int cle_sequences = 0;
+  for (const auto& s : per_sequence) {
+    m.frames += s.frames;
+    m.gt_present_frames += s.gt_present_frames;
+    m.predicted_frames += s.predicted_frames;
+    for (int i = 0; i < kSuccessThresholds; ++i) m.success[i] += s.success[i] / n;
+    for (int i = 0; i < kPrecisionThresholds; ++i) m.precision[i] += s.precision[i] / n;
+    for (int i = 0; i < kNormPrecisionThresholds; ++i) m.norm_precision[i] += s.norm_precision[i] / n;
+    m.auc += s.auc / n;
+    m.succeeded_frames += s.succeeded_frames;
+    m.succeeded_fraction += s.succeeded_fraction / n;
+    m.state_accuracy += s.state_accuracy / n;
+    m.mean_iou += s.mean_iou / n;
+    m.centre_error_frames += s.centre_error_frames;
+    if (s.mean_centre_error_px) {
+      cle_sum += *s.mean_centre_error_px;
+      ++cle_sequences;
+    }
+  }
+  m.precision_20px = m.precision[kPrecisionIndex];
+  m.norm_precision_0_2 = m.norm_precision[kNormPrecisionIndex];
+  if (cle_sequences > 0) m.mean_centre_error_px = cle_sum / cle_sequences;
+  return m;
+}
+
+}  // namespace skytrack::eval

@@ -1,0 +1,156 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "skytrack/eval/metrics.hpp"
+
+namespace skytrack::eval {
+namespace {
+
+TEST(Iou, HandComputedBoxes) {
+  const cv::Rect2d a(0, 0, 10, 10);
+  EXPECT_DOUBLE_EQ(iou(a, a), 1.0);
+  EXPECT_DOUBLE_EQ(iou(a, cv::Rect2d(5, 0, 10, 10)), 50.0 / 150.0);   // half overlap
+  EXPECT_DOUBLE_EQ(iou(a, cv::Rect2d(2, 2, 5, 5)), 25.0 / 100.0);     // contained
+  EXPECT_DOUBLE_EQ(iou(a, cv::Rect2d(5, 5, 10, 10)), 25.0 / 175.0);   // corner overlap
+  EXPECT_DOUBLE_EQ(iou(a, cv::Rect2d(10, 0, 10, 10)), 0.0);           // touching edges
+  EXPECT_DOUBLE_EQ(iou(a, cv::Rect2d(30, 30, 4, 4)), 0.0);            // disjoint
+  EXPECT_DOUBLE_EQ(iou(cv::Rect2d(-4, -2, 8, 4), cv::Rect2d(0, 0, 8, 4)), 8.0 / 56.0);  // negative coordinates
+  EXPECT_DOUBLE_EQ(iou(cv::Rect2d(5, 0, 10, 10), a), iou(a, cv::Rect2d(5, 0, 10, 10)));  // symmetric
+}
+
+TEST(CentreError, HandComputed) {
+  const cv::Rect2d gt(0, 0, 10, 20);
+  EXPECT_DOUBLE_EQ(centre_error_px(gt, cv::Rect2d(3, 4, 10, 20)), 5.0);
+  EXPECT_DOUBLE_EQ(centre_error_px(gt, cv::Rect2d(0, 0, 16, 20)), 3.0);  // centre moves by half the width change
+  EXPECT_DOUBLE_EQ(normalised_centre_error(gt, cv::Rect2d(3, 4, 10, 20)), std::hypot(0.3, 0.2));
+  EXPECT_DOUBLE_EQ(box_centre(gt).x, 5.0);
+  EXPECT_DOUBLE_EQ(box_centre(gt).y, 10.0);
+}
+
+TEST(Thresholds, MatchPysot) {
+  EXPECT_DOUBLE_EQ(success_threshold(0), 0.0);
+  EXPECT_DOUBLE_EQ(success_threshold(20), 1.0);
+  EXPECT_DOUBLE_EQ(success_threshold(10), 0.5);
+  EXPECT_DOUBLE_EQ(precision_threshold_px(kPrecisionIndex), 20.0);
+  EXPECT_DOUBLE_EQ(norm_precision_threshold(kNormPrecisionIndex), 0.2);
+  EXPECT_DOUBLE_EQ(norm_precision_threshold(50), 0.5);
+}
+
+// Five frames: IoU 1, 0.62, 0.33 (boxes shrunk in width inside the ground truth), a present target
+// without a prediction, and an absent target with a prediction.
+struct KnownSequence {
+  std::vector<MaybeBox> gt, pred;
+  KnownSequence() {
+    const cv::Rect2d g(0, 0, 10, 10);
+    gt = {g, g, g, g, std::nullopt};
+    pred = {g, cv::Rect2d(0, 0, 6.2, 10), cv::Rect2d(0, 0, 3.3, 10), std::nullopt, g};
+  }
+};
+
+TEST(Metrics, SuccessCurveAndAucOfAKnownIouList) {
+  const KnownSequence k;
+  const auto scores = score_frames(k.gt, k.pred);
+  ASSERT_EQ(scores.size(), 5u);
+  EXPECT_NEAR(scores[1].iou, 0.62, 1e-12);
+  EXPECT_NEAR(scores[2].iou, 0.33, 1e-12);
+  const Metrics m = summarise(scores);
+  EXPECT_EQ(m.frames, 5);
+  EXPECT_EQ(m.gt_present_frames, 4);
+  EXPECT_EQ(m.predicted_frames, 4);
+  // IoU > t: t in [0, 0.30] -> 3 frames (7 thresholds), [0.35, 0.60] -> 2 (6), [0.65, 0.95] -> 1 (7), 1.0 -> 0.
+  for (int i = 0; i <= 6; ++i) EXPECT_DOUBLE_EQ(m.success[i], 3.0 / 5) << i;
+  for (int i = 7; i <= 12; ++i) EXPECT_DOUBLE_EQ(m.success[i], 2.0 / 5) << i;
+  for (int i = 13; i <= 19; ++i) EXPECT_DOUBLE_EQ(m.success[i], 1.0 / 5) << i;
+  EXPECT_DOUBLE_EQ(m.success[20], 0.0);
+  EXPECT_NEAR(m.auc, (7 * 3 + 6 * 2 + 7 * 1) / 5.0 / 21.0, 1e-12);  // = 8/21
+  EXPECT_NEAR(m.mean_iou, (1.0 + 0.62 + 0.33) / 5.0, 1e-12);
+}
+
+TEST(Metrics, PrecisionCentreErrorAndSucceededFrames) {
+  const KnownSequence k;
+  const Metrics m = compute_metrics(k.gt, k.pred);
+  // Centre errors of the three frames with both boxes: 0, 1.9, 3.35 px.
+  EXPECT_DOUBLE_EQ(m.precision[0], 1.0 / 5);
+  EXPECT_DOUBLE_EQ(m.precision[1], 1.0 / 5);
+  EXPECT_DOUBLE_EQ(m.precision[2], 2.0 / 5);
+  EXPECT_DOUBLE_EQ(m.precision[3], 2.0 / 5);
+  EXPECT_DOUBLE_EQ(m.precision[4], 3.0 / 5);
+  EXPECT_DOUBLE_EQ(m.precision_20px, 3.0 / 5);  // the absent frame and the missing prediction are failures
+  EXPECT_DOUBLE_EQ(m.precision[50], 3.0 / 5);
+  ASSERT_TRUE(m.mean_centre_error_px.has_value());
+  EXPECT_NEAR(*m.mean_centre_error_px, (0.0 + 1.9 + 3.35) / 3.0, 1e-12);
+  EXPECT_EQ(m.centre_error_frames, 3);
+  // Normalised by the ground-truth width 10: 0, 0.19, 0.335.
+  EXPECT_DOUBLE_EQ(m.norm_precision_0_2, 2.0 / 5);
+  EXPECT_DOUBLE_EQ(m.norm_precision[34], 3.0 / 5);
+  EXPECT_DOUBLE_EQ(m.norm_precision[33], 2.0 / 5);
+  EXPECT_EQ(m.succeeded_frames, 2);  // IoU 1 and 0.62
+  EXPECT_DOUBLE_EQ(m.succeeded_fraction, 0.4);
+}
+
+TEST(Metrics, StateAccuracyWithAbsentFrames) {
+  const cv::Rect2d g(0, 0, 10, 10);
+  // present+exact, present+half (IoU 1/3), present+none, absent+none, absent+box
+  const std::vector<MaybeBox> gt = {g, g, g, std::nullopt, std::nullopt};
+  const std::vector<MaybeBox> pred = {g, cv::Rect2d(5, 0, 10, 10), std::nullopt, std::nullopt, g};
+  const auto scores = score_frames(gt, pred);
+  EXPECT_DOUBLE_EQ(scores[0].state_score, 1.0);
+  EXPECT_DOUBLE_EQ(scores[1].state_score, 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(scores[2].state_score, 0.0);
+  EXPECT_DOUBLE_EQ(scores[3].state_score, 1.0);
+  EXPECT_DOUBLE_EQ(scores[4].state_score, 0.0);
+  EXPECT_NEAR(summarise(scores).state_accuracy, (1.0 + 1.0 / 3.0 + 0 + 1.0 + 0) / 5.0, 1e-12);
+  // A tracker that reports nothing on an all-absent sequence scores 1; success and precision stay 0.
+  const std::vector<MaybeBox> none(3);
+  const Metrics m = compute_metrics(none, none);
+  EXPECT_DOUBLE_EQ(m.state_accuracy, 1.0);
+  EXPECT_DOUBLE_EQ(m.auc, 0.0);
+  EXPECT_DOUBLE_EQ(m.precision_20px, 0.0);
+  EXPECT_FALSE(m.mean_centre_error_px.has_value());
+}
+
+TEST(Metrics, InvalidPredictionBoxesAreNoPrediction) {
+  const cv::Rect2d g(0, 0, 10, 10);
+  const std::vector<MaybeBox> gt = {g, g, g};
+  const std::vector<MaybeBox> pred = {cv::Rect2d(0, 0, 0, 10), cv::Rect2d(NAN, 0, 10, 10), cv::Rect2d(0, 0, -3, 10)};
+  const Metrics m = compute_metrics(gt, pred);
+  EXPECT_EQ(m.predicted_frames, 0);
+  EXPECT_DOUBLE_EQ(m.auc, 0.0);
+}
+
+TEST(Metrics, PerfectTrackingAndEmptyInput) {
+  const cv::Rect2d g(3, 4, 20, 10);
+  const std::vector<MaybeBox> gt(7, g);
+  const Metrics m = compute_metrics(gt, gt);
+  EXPECT_NEAR(m.auc, 20.0 / 21.0, 1e-12);  // IoU 1 passes every threshold but t = 1 (strict >)
+  EXPECT_DOUBLE_EQ(m.precision[0], 1.0);
+  EXPECT_DOUBLE_EQ(m.state_accuracy, 1.0);
+  EXPECT_DOUBLE_EQ(*m.mean_centre_error_px, 0.0);
+  const Metrics e = summarise({});
+  EXPECT_EQ(e.frames, 0);
+  EXPECT_DOUBLE_EQ(e.auc, 0.0);
+}
+
+TEST(Metrics, MeanOverSequencesWeighsSequencesEqually) {
+  const cv::Rect2d g(0, 0, 10, 10);
+  const Metrics perfect = compute_metrics(std::vector<MaybeBox>(2, g), std::vector<MaybeBox>(2, g));
+  const Metrics failed = compute_metrics(std::vector<MaybeBox>(8, g), std::vector<MaybeBox>(8));
+  const std::vector<Metrics> both = {perfect, failed};
+  const Metrics mean = mean_over_sequences(both);
+  EXPECT_NEAR(mean.auc, 0.5 * 20.0 / 21.0, 1e-12);
+  EXPECT_DOUBLE_EQ(mean.precision_20px, 0.5);
+  EXPECT_DOUBLE_EQ(mean.succeeded_fraction, 0.5);
+  EXPECT_EQ(mean.frames, 10);
+  EXPECT_EQ(mean.succeeded_frames, 2);
+  ASSERT_TRUE(mean.mean_centre_error_px.has_value());  // only the sequence that has one
+  EXPECT_DOUBLE_EQ(*mean.mean_centre_error_px, 0.0);
+  // Pooled over frames the long failed sequence dominates: 2 of 10 frames tracked.
+  std::vector<FrameScore> pooled = score_frames(std::vector<MaybeBox>(2, g), std::vector<MaybeBox>(2, g));
+  const auto f = score_frames(std::vector<MaybeBox>(8, g), std::vector<MaybeBox>(8));
+  pooled.insert(pooled.end(), f.begin(), f.end());
+  EXPECT_DOUBLE_EQ(summarise(pooled).precision_20px, 0.2);
+}
+
+}  // namespace
+}  // namespace skytrack::eval
