@@ -15,6 +15,10 @@ int main(int argc, char** argv) {
   skytrack::app::add_track_command(app, run);
   skytrack::app::add_bench_command(app, run);
   skytrack::app::add_trackers_command(app, run);
+  app.footer(
+      "Run `skytrack COMMAND --help` for the options of a command.\n"
+      "Start with `skytrack track`: it tracks the drone in the built-in clip and writes out/track/.\n"
+      "Exit status: 0 done, 1 bad input or I/O error, 2 bad command line.");
 
   try {
     app.parse(argc, argv);

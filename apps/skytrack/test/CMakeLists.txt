@@ -1,0 +1,16 @@
+# End-to-end tests of the skytrack binary (run as a child process: exit codes, messages, output
+# files) and unit tests of the app's overlay drawing.
+if(NOT SKYTRACK_BUILD_TESTS)
+  return()
+endif()
+
+skytrack_add_test(NAME skytrack_cli_test
+  SOURCES cli_test.cpp
+  DEPS opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
+target_compile_definitions(skytrack_cli_test PRIVATE SKYTRACK_BIN="$<TARGET_FILE:skytrack>")
+add_dependencies(skytrack_cli_test skytrack)
+
+skytrack_add_test(NAME skytrack_overlay_test
+  SOURCES overlay_test.cpp ../overlay.cpp
+  DEPS skytrack::vision opencv_imgproc)
+target_include_directories(skytrack_overlay_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
