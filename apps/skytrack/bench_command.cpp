@@ -1,8 +1,8 @@
 // skytrack bench: one-pass evaluation of trackers over annotated sequences (skytrack::eval).
+#include <fmt/format.h>
 #include <opencv2/core/utility.hpp>
 #include <unistd.h>
 
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -157,7 +157,7 @@ int run_bench(const BenchCliOptions& o) {
   for (const auto& s : result->overall) {
     std::printf("%-18s %7.3f %7.3f %7.3f %9s %8.3f %7.2f %9.1f %9.1f%s\n", s.tracker.c_str(), s.mean.auc, s.mean.precision_20px,
                 s.mean.norm_precision_0_2,
-                s.mean.mean_centre_error_px ? std::to_string(static_cast<int>(std::lround(*s.mean.mean_centre_error_px))).c_str() : "-",
+                s.mean.mean_centre_error_px ? fmt::format("{:.1f}", *s.mean.mean_centre_error_px).c_str() : "-",
                 s.mean.state_accuracy, s.timing.median_update_ms, s.timing.tracker_fps, s.timing.end_to_end_fps,
                 s.errors ? ("  (" + std::to_string(s.errors) + " errors)").c_str() : "");
   }

@@ -16,4 +16,4 @@ skytrack_add_test(NAME eval_test
     test/metrics_test.cpp
     test/runner_test.cpp
     test/report_test.cpp
-  DEPS skytrack::eval skytrack::io opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+  DEPS skytrack::eval skytrack::io opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)

@@ -34,18 +34,22 @@ std::vector<std::string_view> split_lines(std::string_view text) {
 bool is_separator(char c) { return c == ',' || c == ';' || c == ' ' || c == '\t'; }
 
 // Tokens of a line separated by commas, semicolons, tabs or spaces; a comma with spaces around it
-// counts as one separator. Records which separators the line used.
-std::vector<std::string_view> split_tokens(std::string_view line, bool& comma, bool& tab, bool& space) {
+// counts as one separator. Records which separators the line used, and whether a value is empty
+// (two commas in a row, or a leading comma; a trailing comma is tolerated).
+std::vector<std::string_view> split_tokens(std::string_view line, bool& comma, bool& tab, bool& space, bool& empty_field) {
   std::vector<std::string_view> tokens;
   std::size_t i = 0;
   while (i < line.size()) {
+    int commas = 0;
     while (i < line.size() && is_separator(line[i])) {
-      comma |= line[i] == ',' || line[i] == ';';
+      commas += line[i] == ',' || line[i] == ';' ? 1 : 0;
       tab |= line[i] == '\t';
       space |= line[i] == ' ';
       ++i;
     }
+    comma |= commas > 0;
     if (i >= line.size()) break;
+    if (commas > 1 || (commas == 1 && tokens.empty())) empty_field = true;
     const std::size_t begin = i;
     while (i < line.size() && !is_separator(line[i])) ++i;
     tokens.push_back(line.substr(begin, i - begin));
@@ -82,7 +86,10 @@ Result<GroundTruth> parse_box_text(std::string_view text, const std::string& sou
     const std::size_t line_no = i + 1;
     if (lines[i].empty())
       return make_error(ErrorCode::kParseError, line_ref(source, line_no) + " is empty (only trailing empty lines are allowed)");
-    const auto tokens = split_tokens(lines[i], comma, tab, space);
+    bool empty_field = false;
+    const auto tokens = split_tokens(lines[i], comma, tab, space, empty_field);
+    if (empty_field)
+      return make_error(ErrorCode::kParseError, line_ref(source, line_no) + " has an empty value ('" + std::string(lines[i]) + "')");
     if (tokens.size() == 8)
       return make_error(ErrorCode::kUnsupported, line_ref(source, line_no) +
                                                      " has 8 values (a VOT rotated-box polygon); only x,y,w,h boxes are supported");
@@ -189,8 +196,10 @@ Result<std::vector<bool>> parse_flags(std::string_view text, const std::string& 
   std::vector<bool> flags;
   const auto lines = split_lines(text);
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    bool c = false, t = false, s = false;
-    for (const auto token : split_tokens(lines[i], c, t, s)) {
+    bool c = false, t = false, s = false, empty = false;
+    const auto tokens = split_tokens(lines[i], c, t, s, empty);
+    if (empty) return make_error(ErrorCode::kParseError, line_ref(source, i + 1) + " has an empty flag");
+    for (const auto token : tokens) {
       const auto v = parse_number(token);
       if (!v || (*v != 0.0 && *v != 1.0))
         return make_error(ErrorCode::kParseError, line_ref(source, i + 1) + ": flag '" + std::string(token) + "' is not 0 or 1");

@@ -86,6 +86,19 @@ bool find_frames(const fs::path& dir, const std::vector<std::string>& folders, c
       return true;
     }
   }
+  // Else the one video file of the folder (e.g. a Halmstad clip next to its converted labels).
+  std::vector<fs::path> found;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (e.is_regular_file(ec) && (ext == ".mp4" || ext == ".avi" || ext == ".mkv" || ext == ".mov")) found.push_back(e.path());
+  }
+  if (found.size() == 1) {
+    frames = found.front().string();
+    is_video = true;
+    return true;
+  }
   return false;
 }
 
@@ -114,7 +127,7 @@ bool same_content(const fs::path& a, const fs::path& b) {
 // Inspects one folder. Returns true when it is a sequence folder (usable or not), so the search stops there.
 bool inspect(const fs::path& root, const fs::path& dir, Discovery& out) {
   const std::string name = relative_name(root, dir);
-  const char* frames_hint = "an img/ sub-folder or images in the folder";
+  const char* frames_hint = "an img/ sub-folder, images in the folder, or one video file in it";
 
   // 1. Anti-UAV JSON labels.
   struct Modality {
@@ -140,7 +153,7 @@ bool inspect(const fs::path& root, const fs::path& dir, Discovery& out) {
       if (!find_frames(dir, m.folders, m.videos, s.frames, s.frames_are_video)) {
         out.problems.push_back({s.name, s.dir,
                                 s.gt_file + ": no frames found (looked for " + m.tag + "/, img/, images in the folder, " +
-                                    m.videos.front() + ")"});
+                                    m.videos.front() + " or one video file)"});
         continue;
       }
       if (exists_file(dir / "groundtruth_rect.txt"))

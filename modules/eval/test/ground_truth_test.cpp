@@ -80,6 +80,12 @@ TEST(BoxText, ErrorsNameFileAndLine) {
   ASSERT_FALSE(hole.ok());
   EXPECT_NE(hole.error().message.find("line 2 is empty"), std::string::npos);
 
+  auto gap = parse_box_text("1,2,3,4\n1,,2,3,4\n", "gt.txt");
+  ASSERT_FALSE(gap.ok());
+  EXPECT_NE(gap.error().message.find("line 2 has an empty value"), std::string::npos) << gap.error().message;
+  EXPECT_FALSE(parse_box_text(",1,2,3,4\n", "gt.txt").ok());
+  EXPECT_TRUE(parse_box_text("1,2,3,4,\n", "gt.txt").ok());  // a trailing comma is tolerated
+
   auto inf = parse_box_text("1,2,inf,4\n", "gt.txt");
   ASSERT_FALSE(inf.ok());
 

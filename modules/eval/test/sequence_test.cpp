@@ -3,6 +3,8 @@
 #include <map>
 #include <sstream>
 
+#include <opencv2/videoio.hpp>
+
 #include "skytrack/eval/sequence.hpp"
 #include "test_util.hpp"
 
@@ -232,6 +234,52 @@ TEST(LoadSequence, CorruptFrameAndSizeChangeNameTheFrame) {
   auto gt = load_sequence(spec_for(dir.path()));
   ASSERT_FALSE(gt.ok());
   EXPECT_NE(gt.error().message.find("groundtruth_rect.txt line 2"), std::string::npos);
+}
+
+void write_avi(const fs::path& path, int n) {
+  cv::VideoWriter w(path.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10.0, cv::Size(32, 24));
+  ASSERT_TRUE(w.isOpened()) << path;
+  for (int i = 0; i < n; ++i) w.write(cv::Mat(24, 32, CV_8UC3, cv::Scalar::all(20 * i)));
+}
+
+TEST(LoadSequence, VideoFramesWhenTheFolderHasNoImages) {
+  TempDir dir("load_video");
+  write_avi(dir.path() / "clip.avi", 5);
+  write_text(dir.path() / "groundtruth_rect.txt", boxes(5));
+  const SequenceSpec spec = spec_for(dir.path());
+  EXPECT_TRUE(spec.frames_are_video);
+  auto seq = load_sequence(spec);
+  ASSERT_TRUE(seq.ok()) << seq.error().message;
+  EXPECT_EQ(seq->frames.size(), 5u);
+  EXPECT_EQ(seq->size, cv::Size(32, 24));
+  auto cut = load_sequence(spec, 2);
+  ASSERT_TRUE(cut.ok());
+  EXPECT_EQ(cut->frames.size(), 2u);
+  write_text(dir.path() / "groundtruth_rect.txt", boxes(4));
+  auto longer_video = load_sequence(spec_for(dir.path()));
+  ASSERT_FALSE(longer_video.ok());
+  EXPECT_NE(longer_video.error().message.find("has 4 boxes but"), std::string::npos) << longer_video.error().message;
+
+  // Anti-UAV: IR.avi next to IR_label.json.
+  TempDir au("load_video_antiuav");
+  write_avi(au.path() / "IR.avi", 3);
+  write_text(au.path() / "IR_label.json", R"({"exist":[1,1,0],"gt_rect":[[1,2,3,4],[1,2,3,4],[]]})");
+  const SequenceSpec ir = spec_for(au.path());
+  EXPECT_EQ(fs::path(ir.frames).filename(), "IR.avi");
+  auto irs = load_sequence(ir);
+  ASSERT_TRUE(irs.ok()) << irs.error().message;
+  EXPECT_EQ(irs->gt.absent_frames(), 1);
+}
+
+TEST(LoadSequence, TheShippedFixtureClip) {
+  const fs::path fixture = fs::path(SKYTRACK_SOURCE_DIR) / "data" / "fixtures" / "halmstad_V_DRONE_001";
+  if (!fs::is_directory(fixture)) GTEST_SKIP() << fixture << " is absent";
+  const SequenceSpec spec = spec_for(fixture);
+  EXPECT_EQ(spec.name, "halmstad_V_DRONE_001");
+  auto seq = load_sequence(spec);
+  ASSERT_TRUE(seq.ok()) << seq.error().message;
+  EXPECT_EQ(seq->frames.size(), 301u);
+  EXPECT_EQ(seq->size, cv::Size(640, 512));
 }
 
 // The shared datasets: every sequence is found and its ground truth matches the frames (INDEX.tsv).

@@ -3,7 +3,8 @@
 //
 // A sequence is a folder with frames and a ground-truth file. Frames are the images of an `img/`
 // sub-folder, or the images in the folder itself (GOT-10k, Anti-UAV-410), sorted in natural order
-// (so 2.jpg comes before 10.jpg), or for Anti-UAV an `IR/`/`visible/` sub-folder or `IR.mp4`/`visible.mp4`.
+// (so 2.jpg comes before 10.jpg), or for Anti-UAV an `IR/`/`visible/` sub-folder or `IR.mp4`/`visible.mp4`;
+// without images, the one video file in the folder (.mp4, .avi, .mkv, .mov) is decoded instead.
 // Ground truth, detected per sequence in this order:
 //   1. Anti-UAV JSON: IR_label.json, visible.json, visible_label.json (a folder with both an IR and a
 //      visible label gives two sequences, <name>/IR and <name>/visible);
