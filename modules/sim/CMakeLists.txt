@@ -1,3 +1,7 @@
+# Headless OpenGL through EGL (Mesa surfaceless / llvmpipe here; see src/renderer.cpp). GLOBAL so that the
+# apps linking skytrack::sim see the imported targets.
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL GLOBAL)
+
 skytrack_add_module(NAME sim
   SOURCES
     src/lti.cpp
@@ -5,9 +9,30 @@ skytrack_add_module(NAME sim
     src/quadrotor.cpp
     src/ardrone.cpp
     src/gimbal.cpp
+    src/mesh.cpp
+    src/renderer.cpp
+    src/world.cpp
+    src/target.cpp
+    src/camera_sensor.cpp
+    src/sensors.cpp
+    src/scenario.cpp
+    src/simulator.cpp
   PUBLIC_DEPS skytrack::core opencv_core
+  PRIVATE_DEPS OpenGL::EGL OpenGL::OpenGL opencv_imgproc opencv_imgcodecs
 )
 
 skytrack_add_test(NAME sim_vehicle_test
   SOURCES test/lti_test.cpp test/vehicle_test.cpp test/gimbal_test.cpp
   DEPS skytrack::sim)
+
+skytrack_add_test(NAME sim_render_test
+  SOURCES test/renderer_test.cpp
+  DEPS skytrack::sim opencv_imgproc)
+
+skytrack_add_benchmark(NAME sim_bench
+  SOURCES bench/sim_bench.cpp
+  DEPS skytrack::sim)
+
+skytrack_add_test(NAME sim_test
+  SOURCES test/scenario_test.cpp test/simulator_test.cpp
+  DEPS skytrack::sim opencv_imgproc opencv_imgcodecs yaml-cpp)

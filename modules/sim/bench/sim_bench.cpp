@@ -1,0 +1,80 @@
+// Per-frame cost of the simulator on the default scenario (640x360, one llvmpipe thread):
+//   build-*/modules/sim/sim_bench --benchmark_filter=.
+// BM_DefaultScenario runs the scenario for `range(0)` simulated seconds with the drone hovering and
+// reports per rendered frame the wall time in render + effects, the wall time of the whole step and the
+// CPU time of the process (all threads), and the real-time factors by wall and by CPU time.
+#include <benchmark/benchmark.h>
+
+#include <ctime>
+
+#include "skytrack/sim/simulator.hpp"
+
+namespace {
+
+using skytrack::sim::Scenario;
+using skytrack::sim::Simulator;
+
+// CPU time of the whole process (all threads: llvmpipe rasterises on its own worker thread).
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+void run(benchmark::State& state, Scenario sc) {
+  sc.duration_s = static_cast<double>(state.range(0));
+  double frames = 0.0, render_s = 0.0, wall_s = 0.0, sim_s = 0.0, cpu_s = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto sim = Simulator::create(sc);
+    if (!sim) {
+      state.SkipWithError(sim.error().describe().c_str());
+      return;
+    }
+    state.ResumeTiming();
+    const skytrack::Stopwatch sw;
+    const double cpu0 = process_cpu_s();
+    while (!(*sim)->finished()) {
+      auto out = (*sim)->advance();
+      if (!out) {
+        state.SkipWithError(out.error().describe().c_str());
+        return;
+      }
+      benchmark::DoNotOptimize(out->frames.data());
+    }
+    wall_s += sw.elapsed_s();
+    cpu_s += process_cpu_s() - cpu0;
+    sim_s += sc.duration_s;
+    frames += static_cast<double>((*sim)->stats().frames_rendered);
+    render_s += (*sim)->stats().render_wall_s;
+    state.SetLabel((*sim)->renderer_description());
+  }
+  state.counters["render_ms_per_frame"] = 1e3 * render_s / frames;
+  state.counters["step_ms_per_frame"] = 1e3 * wall_s / frames;
+  state.counters["cpu_ms_per_frame"] = 1e3 * cpu_s / frames;
+  state.counters["realtime_factor"] = sim_s / wall_s;
+  state.counters["realtime_factor_cpu"] = sim_s / cpu_s;
+}
+
+void BM_DefaultScenario(benchmark::State& state) { run(state, Scenario{}); }
+BENCHMARK(BM_DefaultScenario)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_DefaultScenarioNoBlurNoNoise(benchmark::State& state) {
+  Scenario sc;
+  sc.camera.motion_blur.mode = skytrack::sim::MotionBlurMode::kNone;
+  sc.camera.noise.read_sigma_dn = 0.0;
+  sc.camera.noise.shot_gain_dn = 0.0;
+  run(state, sc);
+}
+BENCHMARK(BM_DefaultScenarioNoBlurNoNoise)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_DefaultScenarioNoRender(benchmark::State& state) {
+  Scenario sc;
+  sc.camera.render = false;
+  run(state, sc);
+}
+BENCHMARK(BM_DefaultScenarioNoRender)->Arg(180)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,105 @@
+#pragma once
+// Headless OpenGL renderer on EGL (Mesa's surfaceless platform; llvmpipe on machines without a GPU).
+//
+// One OpenGL 3.3 core context per Renderer, used from the thread that calls render(). llvmpipe's own
+// rasteriser threads are set by RendererParams::threads through LP_NUM_THREADS, which Mesa reads when the
+// EGL display is first initialised in the process: the default 1 keeps rendering on one core and makes
+// frame times comparable. The first Renderer created in a process decides it for the whole process.
+//
+// Pixels: the projection maps pixel u's centre to window x = u + 0.5 and v to window y = v + 0.5, so the
+// framebuffer's first row read back is the image's top row (no flip) and a point lands exactly where
+// PinholeCamera::project puts it. Two colour attachments: the image (RGBA8) and a coverage buffer (RG8):
+// R = target visible, G = target present if nothing occluded it. Targets are drawn first writing both,
+// then the rest of the scene writes only R, so an occluder in front clears R and keeps G.
+
+#include <Eigen/Core>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "skytrack/core/geometry.hpp"
+#include "skytrack/core/result.hpp"
+#include "skytrack/sim/mesh.hpp"
+
+namespace skytrack::sim {
+
+struct RendererParams {
+  int threads = 1;  // llvmpipe rasteriser threads (LP_NUM_THREADS); 1: one render thread (issue 3)
+  template <class V>
+  void visit(V& v) {
+    v.field("threads", threads, 0, 64);
+  }
+};
+
+// Ground plane z = 0 with a macro texture (row 0 = north edge, column 0 = west edge) modulated by a tiled
+// detail texture (mid-grey 128 = unchanged).
+struct GroundTexture {
+  cv::Mat macro_bgr;           // CV_8UC3
+  double north_max_m = 100.0;  // world north of the texture's top edge
+  double east_min_m = -100.0;  // world east of its left edge
+  double size_n_m = 200.0;     // metres covered by its height
+  double size_e_m = 200.0;     // metres covered by its width
+  bool mirror = false;         // outside the texture: mirror (an image) or repeat (a tileable texture)
+  cv::Mat detail_bgr;          // CV_8UC3, tileable; empty = none
+  double detail_tile_m = 2.0;  // metres per detail tile
+  double extent_m = 500.0;     // the ground quad spans +-extent around the origin
+};
+
+struct Lighting {
+  Vec3 sun_dir_world = Vec3(-0.45, -0.45, -0.77).normalized();  // unit vector towards the sun (NED)
+  double sun = 0.65;       // direct light scale
+  double ambient = 0.45;   // ambient light scale
+  Vec3 sky_rgb = Vec3(0.62, 0.74, 0.90);
+};
+
+enum class DrawRole { kScene, kTarget };
+
+struct DrawItem {
+  int mesh = -1;
+  Eigen::Matrix4f T_world_object = Eigen::Matrix4f::Identity();
+  DrawRole role = DrawRole::kScene;
+  bool unlit = false;  // emits its colour unshaded (markers)
+};
+
+struct TargetCoverage {
+  int visible_px = 0;       // target pixels that nothing hides
+  int unoccluded_px = 0;    // target pixels were no occluder in front
+  cv::Rect visible_box_px;  // tight box of the visible pixels, empty when none
+};
+
+// OpenGL clip coordinates of a point in the camera optical frame for an ideal pinhole camera
+// (fx, fy, cx, cy in pixels) rendered into a width x height canvas; depth range [near, far].
+Eigen::Matrix4d clip_from_camera(double fx, double fy, double cx, double cy, int width, int height, double near_m,
+                                 double far_m);
+
+class Renderer {
+ public:
+  static Result<std::unique_ptr<Renderer>> create(int width_px, int height_px, const RendererParams& params = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Uploads a mesh and returns its id for DrawItem::mesh.
+  Result<int> upload(const Mesh& mesh);
+  Status set_ground(const GroundTexture& ground);
+  // Renders the ground and the items. The image is RGBA (CV_8UC4), top row first; `coverage` (optional)
+  // counts target pixels inside target_roi_px (clipped to the image).
+  Status render(const Eigen::Matrix4d& clip_from_world, const std::vector<DrawItem>& items, const Lighting& light,
+                const cv::Rect& target_roi_px, cv::Mat& rgba_out, TargetCoverage* coverage);
+
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+  // GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) / 4.5 (Core Profile) Mesa 22.3.6".
+  [[nodiscard]] const std::string& description() const { return description_; }
+
+ private:
+  struct Impl;
+  explicit Renderer(std::unique_ptr<Impl> impl, int w, int h);
+  std::unique_ptr<Impl> impl_;
+  int width_;
+  int height_;
+  std::string description_;
+};
+
+}  // namespace skytrack::sim

@@ -1,0 +1,481 @@
+#include "skytrack/sim/renderer.hpp"
+
+#define EGL_EGLEXT_PROTOTYPES 1
+#define GL_GLEXT_PROTOTYPES 1
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <GL/glcorearb.h>
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <string>
+
+namespace skytrack::sim {
+
+namespace {
+
+const char* kObjectVs = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec3 a_color;
+uniform mat4 u_clip_from_object;
+uniform mat3 u_world_rot;
+uniform vec3 u_sun_dir;
+uniform float u_sun;
+uniform float u_ambient;
+uniform float u_unlit;
+out vec3 v_color;
+void main() {
+  gl_Position = u_clip_from_object * vec4(a_pos, 1.0);
+  vec3 n = normalize(u_world_rot * a_normal);
+  float lambert = max(dot(n, u_sun_dir), 0.0);
+  v_color = mix(a_color * (u_ambient + u_sun * lambert), a_color, u_unlit);
+}
+)";
+
+const char* kObjectFs = R"(#version 330 core
+in vec3 v_color;
+uniform vec2 u_id;
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out vec2 o_id;
+void main() {
+  o_color = vec4(v_color, 1.0);
+  o_id = u_id;
+}
+)";
+
+const char* kGroundVs = R"(#version 330 core
+layout(location = 0) in vec3 a_pos;
+uniform mat4 u_clip_from_world;
+uniform vec4 u_macro;   // north_max, east_min, 1/size_n, 1/size_e
+uniform float u_detail_inv_tile;
+out vec2 v_uv_macro;
+out vec2 v_uv_detail;
+void main() {
+  gl_Position = u_clip_from_world * vec4(a_pos, 1.0);
+  v_uv_macro = vec2((a_pos.y - u_macro.y) * u_macro.w, (u_macro.x - a_pos.x) * u_macro.z);
+  v_uv_detail = vec2(a_pos.y, -a_pos.x) * u_detail_inv_tile;
+}
+)";
+
+const char* kGroundFs = R"(#version 330 core
+in vec2 v_uv_macro;
+in vec2 v_uv_detail;
+uniform sampler2D u_macro_tex;
+uniform sampler2D u_detail_tex;
+uniform float u_light;
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out vec2 o_id;
+void main() {
+  vec3 c = texture(u_macro_tex, v_uv_macro).rgb * (2.0 * texture(u_detail_tex, v_uv_detail).rgb);
+  o_color = vec4(c * u_light, 1.0);
+  o_id = vec2(0.0);
+}
+)";
+
+struct EglDisplayState {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  std::string error;
+};
+
+// One EGL display for the process, initialised once (LP_NUM_THREADS must be set before this).
+EglDisplayState& egl_display(int threads) {
+  static EglDisplayState state;
+  static std::once_flag once;
+  std::call_once(once, [threads] {
+    const std::string n = std::to_string(threads);
+    setenv("LP_NUM_THREADS", n.c_str(), 1);
+    const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+    EGLDisplay d = EGL_NO_DISPLAY;
+    if (client_ext != nullptr && std::strstr(client_ext, "EGL_MESA_platform_surfaceless") != nullptr) {
+      auto get_platform_display =
+          reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+      if (get_platform_display != nullptr)
+        d = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    }
+    if (d == EGL_NO_DISPLAY) d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+    EGLint major = 0, minor = 0;
+    if (d == EGL_NO_DISPLAY || eglInitialize(d, &major, &minor) != EGL_TRUE) {
+      state.error = "EGL: no display could be initialised (error 0x" + [] {
+        char buf[16];
+        std::snprintf(buf, sizeof buf, "%x", static_cast<unsigned>(eglGetError()));
+        return std::string(buf);
+      }() + "); install Mesa's EGL (libegl1-mesa / libegl-mesa0, libgl1-mesa-dri)";
+      return;
+    }
+    state.display = d;
+  });
+  return state;
+}
+
+std::string shader_log(GLuint obj, bool program) {
+  GLint len = 0;
+  if (program) glGetProgramiv(obj, GL_INFO_LOG_LENGTH, &len);
+  else glGetShaderiv(obj, GL_INFO_LOG_LENGTH, &len);
+  std::string log(static_cast<std::size_t>(std::max(len, 1)), '\0');
+  if (program) glGetProgramInfoLog(obj, len, nullptr, log.data());
+  else glGetShaderInfoLog(obj, len, nullptr, log.data());
+  return log;
+}
+
+Result<GLuint> compile_program(const char* vs_src, const char* fs_src, const char* name) {
+  auto compile = [&](GLenum type, const char* src) -> Result<GLuint> {
+    const GLuint s = glCreateShader(type);
+    glShaderSource(s, 1, &src, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) return make_error(ErrorCode::kInternal, std::string("renderer: shader '") + name + "' does not compile: " + shader_log(s, false));
+    return s;
+  };
+  auto vs = compile(GL_VERTEX_SHADER, vs_src);
+  if (!vs) return vs.error();
+  auto fs = compile(GL_FRAGMENT_SHADER, fs_src);
+  if (!fs) return fs.error();
+  const GLuint p = glCreateProgram();
+  glAttachShader(p, *vs);
+  glAttachShader(p, *fs);
+  glLinkProgram(p);
+  glDeleteShader(*vs);
+  glDeleteShader(*fs);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) return make_error(ErrorCode::kInternal, std::string("renderer: program '") + name + "' does not link: " + shader_log(p, true));
+  return p;
+}
+
+struct GpuMesh {
+  GLuint vao = 0, vbo = 0, ebo = 0;
+  GLsizei count = 0;
+};
+
+// Textures are stored as RGBA8 (llvmpipe's fast sampling path). The detail texture is minified almost
+// everywhere, so it samples the nearest texel of the nearest mip level (a third of the cost of bilinear).
+GLuint upload_texture(const cv::Mat& bgr, GLint wrap, bool nearest) {
+  GLuint tex = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  cv::Mat bgra;
+  cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, bgra.cols, bgra.rows, 0, GL_BGRA, GL_UNSIGNED_BYTE, bgra.data);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, nearest ? GL_NEAREST_MIPMAP_NEAREST : GL_LINEAR_MIPMAP_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, nearest ? GL_NEAREST : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
+  return tex;
+}
+
+}  // namespace
+
+Eigen::Matrix4d clip_from_camera(double fx, double fy, double cx, double cy, int width, int height, double near_m,
+                                 double far_m) {
+  const double W = width, H = height;
+  Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
+  P(0, 0) = 2.0 * fx / W;
+  P(0, 2) = (2.0 * cx + 1.0) / W - 1.0;
+  P(1, 1) = 2.0 * fy / H;
+  P(1, 2) = (2.0 * cy + 1.0) / H - 1.0;
+  P(2, 2) = (far_m + near_m) / (far_m - near_m);
+  P(2, 3) = -2.0 * far_m * near_m / (far_m - near_m);
+  P(3, 2) = 1.0;
+  return P;
+}
+
+struct Renderer::Impl {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+  EGLSurface surface = EGL_NO_SURFACE;
+  GLuint fbo = 0, rb_color = 0, rb_id = 0, rb_depth = 0;
+  GLuint object_prog = 0, ground_prog = 0;
+  GLint u_clip_from_object = -1, u_world_rot = -1, u_sun_dir = -1, u_sun = -1, u_ambient = -1, u_unlit = -1, u_id = -1;
+  GLint g_clip = -1, g_macro = -1, g_detail_inv = -1, g_light = -1, g_macro_tex = -1, g_detail_tex = -1;
+  std::vector<GpuMesh> meshes;
+  GpuMesh ground;
+  GLuint macro_tex = 0, detail_tex = 0;
+  GroundTexture ground_spec;
+  bool has_ground = false;
+  std::vector<uint8_t> id_buffer;
+
+  bool make_current() const {
+    if (eglGetCurrentContext() == context) return true;
+    return eglMakeCurrent(display, surface, surface, context) == EGL_TRUE;
+  }
+};
+
+Renderer::Renderer(std::unique_ptr<Impl> impl, int w, int h) : impl_(std::move(impl)), width_(w), height_(h) {}
+
+Renderer::~Renderer() {
+  if (!impl_ || impl_->context == EGL_NO_CONTEXT) return;
+  if (impl_->make_current()) {
+    for (auto& m : impl_->meshes) {
+      glDeleteVertexArrays(1, &m.vao);
+      glDeleteBuffers(1, &m.vbo);
+      glDeleteBuffers(1, &m.ebo);
+    }
+    glDeleteVertexArrays(1, &impl_->ground.vao);
+    glDeleteBuffers(1, &impl_->ground.vbo);
+    glDeleteBuffers(1, &impl_->ground.ebo);
+    glDeleteTextures(1, &impl_->macro_tex);
+    glDeleteTextures(1, &impl_->detail_tex);
+    glDeleteFramebuffers(1, &impl_->fbo);
+    GLuint rbs[] = {impl_->rb_color, impl_->rb_id, impl_->rb_depth};
+    glDeleteRenderbuffers(3, rbs);
+    glDeleteProgram(impl_->object_prog);
+    glDeleteProgram(impl_->ground_prog);
+  }
+  eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  if (impl_->surface != EGL_NO_SURFACE) eglDestroySurface(impl_->display, impl_->surface);
+  eglDestroyContext(impl_->display, impl_->context);
+}
+
+Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, const RendererParams& params) {
+  if (width_px <= 0 || height_px <= 0 || width_px > 8192 || height_px > 8192)
+    return make_error(ErrorCode::kInvalidArgument,
+                      "renderer: image size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
+                          " is outside 1..8192");
+  EglDisplayState& ds = egl_display(params.threads);
+  if (ds.display == EGL_NO_DISPLAY) return make_error(ErrorCode::kUnsupported, ds.error);
+  auto impl = std::make_unique<Impl>();
+  impl->display = ds.display;
+  if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE)
+    return make_error(ErrorCode::kUnsupported, "EGL: the display has no desktop OpenGL API");
+  const EGLint cfg_attr[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_RED_SIZE, 8,
+                             EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint n_config = 0;
+  eglChooseConfig(ds.display, cfg_attr, &config, 1, &n_config);
+  const EGLint ctx_attr[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                             EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  impl->context = eglCreateContext(ds.display, n_config > 0 ? config : nullptr, EGL_NO_CONTEXT, ctx_attr);
+  if (impl->context == EGL_NO_CONTEXT)
+    return make_error(ErrorCode::kUnsupported, "EGL: no OpenGL 3.3 core context (error 0x" +
+                                                   std::to_string(eglGetError()) + ")");
+  const char* dpy_ext = eglQueryString(ds.display, EGL_EXTENSIONS);
+  const bool surfaceless = dpy_ext != nullptr && std::strstr(dpy_ext, "EGL_KHR_surfaceless_context") != nullptr;
+  if (!surfaceless && n_config > 0) {
+    const EGLint pb_attr[] = {EGL_WIDTH, 1, EGL_HEIGHT, 1, EGL_NONE};
+    impl->surface = eglCreatePbufferSurface(ds.display, config, pb_attr);
+  }
+  if (!impl->make_current()) return make_error(ErrorCode::kUnsupported, "EGL: cannot make the context current");
+
+  auto op = compile_program(kObjectVs, kObjectFs, "object");
+  if (!op) return op.error();
+  auto gp = compile_program(kGroundVs, kGroundFs, "ground");
+  if (!gp) return gp.error();
+  Impl& I = *impl;
+  I.object_prog = *op;
+  I.ground_prog = *gp;
+  I.u_clip_from_object = glGetUniformLocation(I.object_prog, "u_clip_from_object");
+  I.u_world_rot = glGetUniformLocation(I.object_prog, "u_world_rot");
+  I.u_sun_dir = glGetUniformLocation(I.object_prog, "u_sun_dir");
+  I.u_sun = glGetUniformLocation(I.object_prog, "u_sun");
+  I.u_ambient = glGetUniformLocation(I.object_prog, "u_ambient");
+  I.u_unlit = glGetUniformLocation(I.object_prog, "u_unlit");
+  I.u_id = glGetUniformLocation(I.object_prog, "u_id");
+  I.g_clip = glGetUniformLocation(I.ground_prog, "u_clip_from_world");
+  I.g_macro = glGetUniformLocation(I.ground_prog, "u_macro");
+  I.g_detail_inv = glGetUniformLocation(I.ground_prog, "u_detail_inv_tile");
+  I.g_light = glGetUniformLocation(I.ground_prog, "u_light");
+  I.g_macro_tex = glGetUniformLocation(I.ground_prog, "u_macro_tex");
+  I.g_detail_tex = glGetUniformLocation(I.ground_prog, "u_detail_tex");
+
+  glGenFramebuffers(1, &I.fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
+  auto make_rb = [&](GLenum fmt, GLenum attachment) {
+    GLuint rb = 0;
+    glGenRenderbuffers(1, &rb);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, fmt, width_px, height_px);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, rb);
+    return rb;
+  };
+  I.rb_color = make_rb(GL_RGBA8, GL_COLOR_ATTACHMENT0);
+  I.rb_id = make_rb(GL_RG8, GL_COLOR_ATTACHMENT1);
+  I.rb_depth = make_rb(GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    return make_error(ErrorCode::kUnsupported, "renderer: the framebuffer is incomplete");
+  const GLenum bufs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glDrawBuffers(2, bufs);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+
+  std::string desc = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  desc += " / ";
+  desc += reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  if (glGetError() != GL_NO_ERROR) return make_error(ErrorCode::kInternal, "renderer: OpenGL error during set-up");
+  std::unique_ptr<Renderer> r(new Renderer(std::move(impl), width_px, height_px));
+  r->description_ = desc;
+  return r;
+}
+
+Result<int> Renderer::upload(const Mesh& mesh) {
+  if (mesh.empty() || mesh.positions.size() != mesh.normals.size() || mesh.positions.size() != mesh.colors.size())
+    return make_error(ErrorCode::kInvalidArgument, "renderer: mesh is empty or its attribute arrays differ in size");
+  if (!impl_->make_current()) return make_error(ErrorCode::kInternal, "EGL: cannot make the context current");
+  std::vector<float> data;
+  data.reserve(mesh.positions.size() * 9);
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    for (int k = 0; k < 3; ++k) data.push_back(mesh.positions[i](k));
+    for (int k = 0; k < 3; ++k) data.push_back(mesh.normals[i](k));
+    for (int k = 0; k < 3; ++k) data.push_back(mesh.colors[i](k));
+  }
+  GpuMesh g;
+  glGenVertexArrays(1, &g.vao);
+  glBindVertexArray(g.vao);
+  glGenBuffers(1, &g.vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  glGenBuffers(1, &g.ebo);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(uint32_t)),
+               mesh.indices.data(), GL_STATIC_DRAW);
+  for (GLuint a = 0; a < 3; ++a) {
+    glEnableVertexAttribArray(a);
+    glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, 9 * sizeof(float), reinterpret_cast<void*>(a * 3 * sizeof(float)));
+  }
+  glBindVertexArray(0);
+  g.count = static_cast<GLsizei>(mesh.indices.size());
+  impl_->meshes.push_back(g);
+  return static_cast<int>(impl_->meshes.size()) - 1;
+}
+
+Status Renderer::set_ground(const GroundTexture& ground) {
+  if (ground.macro_bgr.empty() || ground.macro_bgr.type() != CV_8UC3)
+    return make_error(ErrorCode::kInvalidArgument, "renderer: the ground texture must be a non-empty 8-bit BGR image");
+  if (ground.size_n_m <= 0 || ground.size_e_m <= 0 || ground.extent_m <= 0 || ground.detail_tile_m <= 0)
+    return make_error(ErrorCode::kInvalidArgument, "renderer: ground sizes must be positive");
+  if (!impl_->make_current()) return make_error(ErrorCode::kInternal, "EGL: cannot make the context current");
+  Impl& I = *impl_;
+  if (I.macro_tex) glDeleteTextures(1, &I.macro_tex);
+  if (I.detail_tex) glDeleteTextures(1, &I.detail_tex);
+  I.macro_tex = upload_texture(ground.macro_bgr, ground.mirror ? GL_MIRRORED_REPEAT : GL_REPEAT, false);
+  const cv::Mat detail = ground.detail_bgr.empty() ? cv::Mat(1, 1, CV_8UC3, cv::Scalar(128, 128, 128)) : ground.detail_bgr;
+  I.detail_tex = upload_texture(detail, GL_REPEAT, true);
+  if (!I.ground.vao) {
+    glGenVertexArrays(1, &I.ground.vao);
+    glGenBuffers(1, &I.ground.vbo);
+    glGenBuffers(1, &I.ground.ebo);
+  }
+  const auto e = static_cast<float>(ground.extent_m);
+  const float quad[] = {-e, -e, 0.f, e, -e, 0.f, e, e, 0.f, -e, e, 0.f};
+  const uint32_t idx[] = {0, 1, 2, 0, 2, 3};
+  glBindVertexArray(I.ground.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, I.ground.vbo);
+  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, I.ground.ebo);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof idx, idx, GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
+  glBindVertexArray(0);
+  I.ground.count = 6;
+  I.ground_spec = ground;
+  I.has_ground = true;
+  if (glGetError() != GL_NO_ERROR) return make_error(ErrorCode::kInternal, "renderer: OpenGL error while uploading the ground");
+  return ok_status();
+}
+
+Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vector<DrawItem>& items, const Lighting& light,
+                        const cv::Rect& target_roi_px, cv::Mat& rgba_out, TargetCoverage* coverage) {
+  Impl& I = *impl_;
+  if (!I.make_current()) return make_error(ErrorCode::kInternal, "EGL: cannot make the context current");
+  glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
+  glViewport(0, 0, width_, height_);
+  const float light_level = static_cast<float>(std::min(1.0, light.ambient + light.sun));
+  const float sky[] = {static_cast<float>(light.sky_rgb.x()) * light_level, static_cast<float>(light.sky_rgb.y()) * light_level,
+                       static_cast<float>(light.sky_rgb.z()) * light_level, 1.0f};
+  const float zero[] = {0.f, 0.f, 0.f, 0.f};
+  glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glClearBufferfv(GL_COLOR, 0, sky);
+  glClearBufferfv(GL_COLOR, 1, zero);
+  const float one = 1.0f;
+  glClearBufferfv(GL_DEPTH, 0, &one);
+
+  const Eigen::Vector3f sun_dir = light.sun_dir_world.normalized().cast<float>();
+  glUseProgram(I.object_prog);
+  glUniform3fv(I.u_sun_dir, 1, sun_dir.data());
+  glUniform1f(I.u_sun, static_cast<float>(light.sun));
+  glUniform1f(I.u_ambient, static_cast<float>(light.ambient));
+
+  auto draw_items = [&](DrawRole role) {
+    for (const DrawItem& it : items) {
+      if (it.role != role || it.mesh < 0 || it.mesh >= static_cast<int>(I.meshes.size())) continue;
+      const Eigen::Matrix4f clip_from_object = (clip_from_world * it.T_world_object.cast<double>()).cast<float>();
+      const Eigen::Matrix3f R = it.T_world_object.topLeftCorner<3, 3>();
+      glUniformMatrix4fv(I.u_clip_from_object, 1, GL_FALSE, clip_from_object.data());  // column-major, as Eigen
+      glUniformMatrix3fv(I.u_world_rot, 1, GL_FALSE, R.data());
+      glUniform1f(I.u_unlit, it.unlit ? 1.0f : 0.0f);
+      const GpuMesh& g = I.meshes[static_cast<std::size_t>(it.mesh)];
+      glBindVertexArray(g.vao);
+      glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+    }
+  };
+  // Targets first, writing visible (R) and present (G); then everything else writes R only.
+  glColorMaski(1, GL_TRUE, GL_TRUE, GL_FALSE, GL_FALSE);
+  glUniform2f(I.u_id, 1.0f, 1.0f);
+  draw_items(DrawRole::kTarget);
+  glColorMaski(1, GL_TRUE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glUniform2f(I.u_id, 0.0f, 0.0f);
+  draw_items(DrawRole::kScene);
+
+  if (I.has_ground) {
+    const GroundTexture& gs = I.ground_spec;
+    glUseProgram(I.ground_prog);
+    const Eigen::Matrix4f cw = clip_from_world.cast<float>();
+    glUniformMatrix4fv(I.g_clip, 1, GL_FALSE, cw.data());
+    glUniform4f(I.g_macro, static_cast<float>(gs.north_max_m), static_cast<float>(gs.east_min_m),
+                static_cast<float>(1.0 / gs.size_n_m), static_cast<float>(1.0 / gs.size_e_m));
+    glUniform1f(I.g_detail_inv, static_cast<float>(1.0 / gs.detail_tile_m));
+    const double up_dot_sun = std::max(0.0, -light.sun_dir_world.normalized().z());
+    glUniform1f(I.g_light, static_cast<float>(light.ambient + light.sun * up_dot_sun));
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, I.macro_tex);
+    glUniform1i(I.g_macro_tex, 0);
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_2D, I.detail_tex);
+    glUniform1i(I.g_detail_tex, 1);
+    glBindVertexArray(I.ground.vao);
+    glDrawElements(GL_TRIANGLES, I.ground.count, GL_UNSIGNED_INT, nullptr);
+  }
+  glBindVertexArray(0);
+
+  rgba_out.create(height_, width_, CV_8UC4);
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba_out.data);
+
+  if (coverage != nullptr) {
+    *coverage = TargetCoverage{};
+    const cv::Rect roi = target_roi_px & cv::Rect(0, 0, width_, height_);
+    if (roi.area() > 0) {
+      I.id_buffer.resize(static_cast<std::size_t>(roi.area()) * 2);
+      glReadBuffer(GL_COLOR_ATTACHMENT1);
+      glReadPixels(roi.x, roi.y, roi.width, roi.height, GL_RG, GL_UNSIGNED_BYTE, I.id_buffer.data());
+      int x0 = roi.width, y0 = roi.height, x1 = -1, y1 = -1;
+      for (int y = 0; y < roi.height; ++y) {
+        const uint8_t* row = I.id_buffer.data() + static_cast<std::size_t>(y) * roi.width * 2;
+        for (int x = 0; x < roi.width; ++x) {
+          if (row[2 * x + 1] > 127) ++coverage->unoccluded_px;
+          if (row[2 * x] > 127) {
+            ++coverage->visible_px;
+            x0 = std::min(x0, x);
+            x1 = std::max(x1, x);
+            y0 = std::min(y0, y);
+            y1 = std::max(y1, y);
+          }
+        }
+      }
+      if (x1 >= 0) coverage->visible_box_px = cv::Rect(roi.x + x0, roi.y + y0, x1 - x0 + 1, y1 - y0 + 1);
+    }
+  }
+  const GLenum err = glGetError();
+  if (err != GL_NO_ERROR) return make_error(ErrorCode::kInternal, "renderer: OpenGL error 0x" + std::to_string(err) + " while rendering");
+  return ok_status();
+}
+
+}  // namespace skytrack::sim

@@ -1,0 +1,343 @@
+#include "skytrack/sim/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "skytrack/core/random.hpp"
+
+namespace skytrack::sim {
+
+namespace {
+
+Vec3f color_of(const std::vector<double>& rgb, const Vec3f& fallback) {
+  return rgb.size() == 3 ? Vec3f(static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2]))
+                         : fallback;
+}
+
+Eigen::Affine3f placement(double n, double e, double z, double yaw) {
+  Eigen::Affine3f T = Eigen::Affine3f::Identity();
+  T.translate(Eigen::Vector3f(static_cast<float>(n), static_cast<float>(e), static_cast<float>(z)));
+  T.rotate(Eigen::AngleAxisf(static_cast<float>(yaw), Eigen::Vector3f::UnitZ()));
+  return T;
+}
+
+// Slab test; returns the entry distance (or 0 when inside).
+std::optional<double> ray_box(const Vec3& o, const Vec3& d, const Solid& s) {
+  const Eigen::AngleAxisd Rinv(-s.yaw_rad, Vec3::UnitZ());
+  const Vec3 ol = Rinv * (o - s.center), dl = Rinv * d;
+  double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(dl(i)) < 1e-12) {
+      if (std::abs(ol(i)) > s.half_size(i)) return std::nullopt;
+      continue;
+    }
+    double a = (-s.half_size(i) - ol(i)) / dl(i), b = (s.half_size(i) - ol(i)) / dl(i);
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return std::nullopt;
+  }
+  return t0;
+}
+
+std::optional<double> ray_sphere(const Vec3& o, const Vec3& d, const Solid& s) {
+  const Vec3 oc = o - s.center;
+  const double b = oc.dot(d), c = oc.squaredNorm() - s.radius * s.radius;
+  const double disc = b * b - c;
+  if (disc < 0.0) return std::nullopt;
+  const double sq = std::sqrt(disc);
+  const double t0 = -b - sq, t1 = -b + sq;
+  if (t1 < 0.0) return std::nullopt;
+  return std::max(t0, 0.0);
+}
+
+// Vertical cylinder from z = center.z (bottom) up to z = center.z - height.
+std::optional<double> ray_cylinder(const Vec3& o, const Vec3& d, const Solid& s) {
+  const double z_bot = s.center.z(), z_top = s.center.z() - s.height;
+  double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+  // Vertical slab.
+  if (std::abs(d.z()) < 1e-12) {
+    if (o.z() > z_bot || o.z() < z_top) return std::nullopt;
+  } else {
+    double a = (z_top - o.z()) / d.z(), b = (z_bot - o.z()) / d.z();
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  // Infinite cylinder.
+  const Vec2 oc = o.head<2>() - s.center.head<2>(), dh = d.head<2>();
+  const double A = dh.squaredNorm(), B = oc.dot(dh), C = oc.squaredNorm() - s.radius * s.radius;
+  if (A < 1e-12) {
+    if (C > 0.0) return std::nullopt;
+  } else {
+    const double disc = B * B - A * C;
+    if (disc < 0.0) return std::nullopt;
+    const double sq = std::sqrt(disc);
+    t0 = std::max(t0, (-B - sq) / A);
+    t1 = std::min(t1, (-B + sq) / A);
+  }
+  if (t0 > t1) return std::nullopt;
+  return t0;
+}
+
+// Tileable value noise with `cells` lattice cells across, cubic interpolation.
+cv::Mat value_noise(int size, int cells, Rng& rng) {
+  cv::Mat lattice(cells, cells, CV_32F);
+  for (int y = 0; y < cells; ++y)
+    for (int x = 0; x < cells; ++x) lattice.at<float>(y, x) = static_cast<float>(rng.uniform());
+  cv::Mat padded;
+  cv::copyMakeBorder(lattice, padded, 2, 2, 2, 2, cv::BORDER_WRAP);
+  const double s = static_cast<double>(size) / cells;
+  cv::Mat up;
+  cv::resize(padded, up, cv::Size(), s, s, cv::INTER_CUBIC);
+  const int off = static_cast<int>(std::lround(2 * s));
+  return up(cv::Rect(off, off, size, size)).clone();
+}
+
+cv::Mat fbm(int size, int base_cells, int octaves, Rng& rng) {
+  cv::Mat acc = cv::Mat::zeros(size, size, CV_32F);
+  double amp = 1.0, total = 0.0;
+  int cells = base_cells;
+  for (int o = 0; o < octaves && cells <= size; ++o) {
+    acc += value_noise(size, cells, rng) * amp;
+    total += amp;
+    amp *= 0.5;
+    cells *= 2;
+  }
+  return acc / total;
+}
+
+}  // namespace
+
+cv::Mat make_procedural_ground(int size_px, double size_m, uint64_t seed) {
+  Rng rng(seed, "world_ground");
+  const cv::Mat tone = fbm(size_px, 4, 6, rng);   // grass tone
+  const cv::Mat soil = fbm(size_px, 3, 5, rng);   // soil patches
+  const cv::Mat grain = fbm(size_px, 64, 3, rng); // texel-scale variation
+  cv::Mat img(size_px, size_px, CV_32FC3);
+  const cv::Vec3f grass_a(0.10f, 0.33f, 0.20f), grass_b(0.16f, 0.45f, 0.34f), dirt(0.22f, 0.33f, 0.44f);  // BGR
+  for (int y = 0; y < size_px; ++y) {
+    for (int x = 0; x < size_px; ++x) {
+      const float t = std::clamp((tone.at<float>(y, x) - 0.3f) * 2.5f, 0.0f, 1.0f);
+      cv::Vec3f c = grass_a * (1.0f - t) + grass_b * t;
+      const float s = std::clamp((soil.at<float>(y, x) - 0.58f) * 8.0f, 0.0f, 1.0f);
+      c = c * (1.0f - s) + dirt * s;
+      img.at<cv::Vec3f>(y, x) = c * (0.8f + 0.4f * grain.at<float>(y, x));
+    }
+  }
+  // Gravel paths: random polylines, drawn with wrap-around so the tile stays seamless.
+  const double px_per_m = size_px / size_m;
+  const int n_paths = rng.uniform_int(3, 5);
+  for (int k = 0; k < n_paths; ++k) {
+    std::vector<cv::Point> pts;
+    cv::Point2d p(rng.uniform(0, size_px), rng.uniform(0, size_px));
+    double heading = rng.uniform(0, 2 * kPi);
+    for (int i = 0; i < 14; ++i) {
+      pts.emplace_back(static_cast<int>(p.x), static_cast<int>(p.y));
+      heading += rng.normal(0.0, 0.35);
+      const double step = 12.0 * px_per_m;
+      p += cv::Point2d(std::cos(heading) * step, std::sin(heading) * step);
+    }
+    const int width = std::max(1, static_cast<int>(rng.uniform(1.2, 2.4) * px_per_m));
+    const cv::Scalar gravel(0.47, 0.56, 0.62);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        std::vector<cv::Point> shifted;
+        for (const auto& q : pts) shifted.emplace_back(q.x + dx * size_px, q.y + dy * size_px);
+        cv::polylines(img, shifted, false, gravel, width, cv::LINE_AA);
+      }
+  }
+  // Scattered stones and flowers.
+  const int dots = static_cast<int>(size_px * size_px / 1500);
+  for (int i = 0; i < dots; ++i) {
+    const cv::Point c(rng.uniform_int(0, size_px - 1), rng.uniform_int(0, size_px - 1));
+    const double r = rng.uniform();
+    const cv::Scalar col = r < 0.5 ? cv::Scalar(0.55, 0.58, 0.60) : r < 0.75 ? cv::Scalar(0.20, 0.75, 0.85) : cv::Scalar(0.80, 0.80, 0.85);
+    cv::circle(img, c, rng.uniform_int(1, 2), col, -1, cv::LINE_AA);
+  }
+  cv::Mat out;
+  img.convertTo(out, CV_8UC3, 255.0);
+  return out;
+}
+
+cv::Mat make_detail_texture(int size_px, double strength, uint64_t seed) {
+  Rng rng(seed, "world_detail");
+  const cv::Mat n = fbm(size_px, std::max(2, size_px / 16), 3, rng);
+  cv::Mat g;
+  n.convertTo(g, CV_8U, 160.0 * strength, 128.0 - 80.0 * strength);
+  cv::Mat out;
+  cv::cvtColor(g, out, cv::COLOR_GRAY2BGR);
+  return out;
+}
+
+Result<World> World::create(const WorldParams& params, uint64_t seed, const std::vector<Vec2>& keep_clear) {
+  World w;
+  w.params_ = params;
+  for (std::size_t i = 0; i < params.occluders.size(); ++i) {
+    const auto& o = params.occluders[i];
+    if (o.shape != "box" && o.shape != "cylinder" && o.shape != "tree")
+      return make_error(ErrorCode::kInvalidArgument, "world: occluders[" + std::to_string(i) + "].shape '" + o.shape +
+                                                         "' is not one of: box, cylinder, tree");
+    if (o.color_rgb.size() != 3)
+      return make_error(ErrorCode::kInvalidArgument, "world: occluders[" + std::to_string(i) + "].color_rgb needs 3 values");
+  }
+  w.occluders_ = params.occluders;
+  const RandomTreesParams& rt = params.random_trees;
+  if (rt.height_min_m > rt.height_max_m || rt.crown_radius_min_m > rt.crown_radius_max_m)
+    return make_error(ErrorCode::kInvalidArgument, "world: random_trees minimum above maximum");
+  Rng rng(seed, "world_trees");
+  for (int k = 0; k < rt.count; ++k) {
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      OccluderParams t;
+      t.shape = "tree";
+      t.n_m = rng.uniform(-rt.area_half_m, rt.area_half_m);
+      t.e_m = rng.uniform(-rt.area_half_m, rt.area_half_m);
+      t.height_m = rng.uniform(rt.height_min_m, rt.height_max_m);
+      t.radius_m = std::min(rng.uniform(rt.crown_radius_min_m, rt.crown_radius_max_m), 0.45 * t.height_m);
+      const double g = rng.uniform(0.8, 1.15);
+      t.color_rgb = {0.16 * g, 0.36 * g, 0.12 * g};
+      const Vec2 p(t.n_m, t.e_m);
+      bool ok = true;
+      for (const Vec2& c : keep_clear) ok = ok && (p - c).norm() > rt.clearance_m + t.radius_m;
+      for (const auto& o : w.occluders_) {
+        const double extent = o.shape == "box" ? 0.5 * std::hypot(o.length_m, o.width_m) : o.radius_m;
+        ok = ok && (p - Vec2(o.n_m, o.e_m)).norm() > extent + t.radius_m + rt.clearance_m;
+      }
+      if (ok) {
+        w.occluders_.push_back(t);
+        break;
+      }
+    }
+  }
+  for (const auto& o : w.occluders_) {
+    const Vec3f col = color_of(o.color_rgb, Vec3f(0.6f, 0.6f, 0.6f));
+    const double yaw = deg_to_rad(o.yaw_deg);
+    if (o.shape == "box") {
+      Solid s;
+      s.kind = Solid::Kind::kBox;
+      s.center = Vec3(o.n_m, o.e_m, -(o.base_m + 0.5 * o.height_m));
+      s.half_size = 0.5 * Vec3(o.length_m, o.width_m, o.height_m);
+      s.yaw_rad = yaw;
+      w.solids_.push_back(s);
+      w.mesh_.append(make_box(s.half_size.cast<float>() * 2.0f, col), placement(s.center.x(), s.center.y(), s.center.z(), yaw));
+      if (!o.walkable && o.base_m < 2.0) w.obstacles_.push_back({Vec2(o.n_m, o.e_m), s.half_size.head<2>(), yaw, 0.0});
+    } else if (o.shape == "cylinder") {
+      Solid s;
+      s.kind = Solid::Kind::kCylinder;
+      s.center = Vec3(o.n_m, o.e_m, -o.base_m);
+      s.radius = o.radius_m;
+      s.height = o.height_m;
+      w.solids_.push_back(s);
+      w.mesh_.append(make_cylinder(static_cast<float>(o.radius_m), static_cast<float>(o.height_m), 16, col),
+                     placement(o.n_m, o.e_m, -o.base_m, 0.0));
+      if (!o.walkable && o.base_m < 2.0) w.obstacles_.push_back({Vec2(o.n_m, o.e_m), Vec2::Zero(), 0.0, o.radius_m});
+    } else {  // tree: trunk up to the crown centre, spherical crown at the top
+      const double crown_r = std::min(o.radius_m, 0.45 * o.height_m);
+      const double trunk_r = 0.08 + 0.02 * o.height_m;
+      const double crown_z = -(o.base_m + o.height_m - crown_r);
+      Solid trunk;
+      trunk.kind = Solid::Kind::kCylinder;
+      trunk.center = Vec3(o.n_m, o.e_m, -o.base_m);
+      trunk.radius = trunk_r;
+      trunk.height = o.height_m - crown_r;
+      Solid crown;
+      crown.kind = Solid::Kind::kSphere;
+      crown.center = Vec3(o.n_m, o.e_m, crown_z);
+      crown.radius = crown_r;
+      w.solids_.push_back(trunk);
+      w.solids_.push_back(crown);
+      w.mesh_.append(make_cylinder(static_cast<float>(trunk_r), static_cast<float>(trunk.height), 8, Vec3f(0.30f, 0.22f, 0.14f)),
+                     placement(o.n_m, o.e_m, -o.base_m, 0.0));
+      w.mesh_.append(make_sphere(static_cast<float>(crown_r), 16, 10, col), placement(o.n_m, o.e_m, crown_z, 0.0));
+      if (!o.walkable) w.obstacles_.push_back({Vec2(o.n_m, o.e_m), Vec2::Zero(), 0.0, trunk_r});
+    }
+  }
+  return w;
+}
+
+std::optional<double> World::ray_hit(const Vec3& origin, const Vec3& dir, double max_m) const {
+  std::optional<double> best;
+  for (const Solid& s : solids_) {
+    std::optional<double> t;
+    switch (s.kind) {
+      case Solid::Kind::kBox: t = ray_box(origin, dir, s); break;
+      case Solid::Kind::kCylinder: t = ray_cylinder(origin, dir, s); break;
+      case Solid::Kind::kSphere: t = ray_sphere(origin, dir, s); break;
+    }
+    if (t && *t <= max_m && (!best || *t < *best)) best = t;
+  }
+  return best;
+}
+
+std::optional<double> World::ray_hit_with_ground(const Vec3& origin, const Vec3& dir, double max_m) const {
+  std::optional<double> best = ray_hit(origin, dir, max_m);
+  if (dir.z() > 1e-12 && origin.z() < 0.0) {
+    const double t = -origin.z() / dir.z();
+    if (t <= max_m && (!best || t < *best)) best = t;
+  }
+  return best;
+}
+
+Lighting World::lighting_at(Timestamp t) const {
+  const LightingParams& lp = params_.lighting;
+  Lighting l;
+  const double az = deg_to_rad(lp.sun_azimuth_deg), el = deg_to_rad(lp.sun_elevation_deg);
+  l.sun_dir_world = Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el));
+  if (lp.sky_rgb.size() == 3) l.sky_rgb = Vec3(lp.sky_rgb[0], lp.sky_rgb[1], lp.sky_rgb[2]);
+  double sun_scale = 1.0, ambient_scale = 1.0;
+  const auto& k = lp.keyframes;
+  const double ts = t.seconds();
+  if (!k.empty()) {
+    if (ts <= k.front().t_s) {
+      sun_scale = k.front().sun_scale;
+      ambient_scale = k.front().ambient_scale;
+    } else if (ts >= k.back().t_s) {
+      sun_scale = k.back().sun_scale;
+      ambient_scale = k.back().ambient_scale;
+    } else {
+      for (std::size_t i = 0; i + 1 < k.size(); ++i) {
+        if (ts >= k[i].t_s && ts <= k[i + 1].t_s) {
+          const double a = k[i + 1].t_s > k[i].t_s ? (ts - k[i].t_s) / (k[i + 1].t_s - k[i].t_s) : 1.0;
+          sun_scale = k[i].sun_scale + a * (k[i + 1].sun_scale - k[i].sun_scale);
+          ambient_scale = k[i].ambient_scale + a * (k[i + 1].ambient_scale - k[i].ambient_scale);
+          break;
+        }
+      }
+    }
+  }
+  l.sun = lp.sun * sun_scale;
+  l.ambient = lp.ambient * ambient_scale;
+  return l;
+}
+
+Result<GroundTexture> World::make_ground_texture(uint64_t seed) const {
+  const GroundParams& g = params_.ground;
+  GroundTexture t;
+  t.extent_m = g.extent_m;
+  t.detail_tile_m = g.detail_tile_m;
+  if (g.detail_strength > 0.0) t.detail_bgr = make_detail_texture(g.detail_size_px, g.detail_strength, seed);
+  if (g.texture == "procedural") {
+    t.macro_bgr = make_procedural_ground(g.procedural_size_px, g.procedural_size_m, seed);
+    t.size_n_m = t.size_e_m = g.procedural_size_m;
+    t.north_max_m = 0.5 * g.procedural_size_m;
+    t.east_min_m = -0.5 * g.procedural_size_m;
+    t.mirror = false;
+  } else if (g.texture == "image") {
+    if (g.image_path.empty()) return make_error(ErrorCode::kInvalidArgument, "world.ground.image_path: empty, but texture is 'image'");
+    t.macro_bgr = cv::imread(g.image_path, cv::IMREAD_COLOR);
+    if (t.macro_bgr.empty())
+      return make_error(ErrorCode::kNotFound, "world.ground.image_path: cannot read an image from '" + g.image_path + "'");
+    t.size_e_m = g.image_width_m;
+    t.size_n_m = g.image_width_m * t.macro_bgr.rows / t.macro_bgr.cols;
+    t.north_max_m = g.image_center_n_m + 0.5 * t.size_n_m;
+    t.east_min_m = g.image_center_e_m - 0.5 * t.size_e_m;
+    t.mirror = true;
+  } else {
+    return make_error(ErrorCode::kInvalidArgument, "world.ground.texture: '" + g.texture + "' is not one of: procedural, image");
+  }
+  return t;
+}
+
+}  // namespace skytrack::sim

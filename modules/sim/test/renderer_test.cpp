@@ -1,0 +1,132 @@
+// The renderer draws where the camera model projects: a small bright marker's centroid lands on
+// PinholeCamera::project within 0.5 px; occluders hide targets in the coverage buffer.
+#include "skytrack/sim/renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "skytrack/core/camera.hpp"
+
+namespace skytrack::sim {
+namespace {
+
+struct Scene {
+  std::unique_ptr<Renderer> renderer;
+  PinholeCamera camera;
+};
+
+Scene make_scene(int w, int h) {
+  auto r = Renderer::create(w, h);
+  if (!r.ok()) ADD_FAILURE() << r.error().describe();
+  return {r.ok() ? std::move(*r) : nullptr, PinholeCamera::from_hfov(w, h, deg_to_rad(60.0))};
+}
+
+Eigen::Matrix4d clip_from_world(const PinholeCamera& cam, const Pose3& T_world_cam) {
+  const auto& k = cam.intrinsics();
+  return clip_from_camera(k.fx_px, k.fy_px, k.cx_px, k.cy_px, k.width_px, k.height_px, 0.1, 500.0) *
+         T_world_cam.inverse().isometry().matrix();
+}
+
+Eigen::Matrix4f translation(const Vec3& p) {
+  Eigen::Matrix4f T = Eigen::Matrix4f::Identity();
+  T.block<3, 1>(0, 3) = p.cast<float>();
+  return T;
+}
+
+TEST(Renderer, ReportsItsDriver) {
+  Scene s = make_scene(64, 48);
+  ASSERT_NE(s.renderer, nullptr);
+  EXPECT_FALSE(s.renderer->description().empty());
+}
+
+TEST(Renderer, MarkerLandsOnTheProjectedPixel) {
+  Scene s = make_scene(640, 360);
+  ASSERT_NE(s.renderer, nullptr);
+  auto marker = s.renderer->upload(make_sphere(0.04f, 24, 16, Vec3f(1, 1, 1)));
+  ASSERT_TRUE(marker.ok());
+  Lighting dark;
+  dark.sky_rgb = Vec3::Zero();
+  // A camera somewhere above the ground, looking down and to the east.
+  const Mat3 R_world_cam = rotation_from_ypr(0.7, -0.6, 0.05) *
+                           (Mat3() << 0, 0, 1, 1, 0, 0, 0, 1, 0).finished();  // FRD axes -> optical axes
+  const Pose3 T_world_cam(R_world_cam, Vec3(3.0, -2.0, -5.0));
+  const std::vector<Vec2> pixels = {{320.0, 180.0}, {100.3, 50.7}, {600.8, 330.2}, {17.25, 300.5}, {455.5, 20.1}};
+  double worst = 0.0;
+  for (const Vec2& uv : pixels) {
+    const Vec3 p_world = T_world_cam * (s.camera.unproject(uv) * 8.0 / s.camera.unproject(uv).z());
+    const auto projected = s.camera.project(T_world_cam.inverse() * p_world);
+    ASSERT_TRUE(projected.has_value());
+    ASSERT_LT((*projected - uv).norm(), 1e-9);
+    DrawItem item;
+    item.mesh = *marker;
+    item.T_world_object = translation(p_world);
+    item.unlit = true;
+    cv::Mat rgba;
+    ASSERT_TRUE(s.renderer->render(clip_from_world(s.camera, T_world_cam), {item}, dark, {}, rgba, nullptr).ok());
+    cv::Mat gray;
+    cv::cvtColor(rgba, gray, cv::COLOR_RGBA2GRAY);
+    const cv::Moments m = cv::moments(gray, false);
+    ASSERT_GT(m.m00, 0.0) << "marker not rendered at " << uv.transpose();
+    const Vec2 centroid(m.m10 / m.m00, m.m01 / m.m00);
+    const double err = (centroid - uv).norm();
+    worst = std::max(worst, err);
+    EXPECT_LT(err, 0.5) << "pixel " << uv.transpose() << " rendered at " << centroid.transpose();
+  }
+  RecordProperty("worst_centroid_error_px", std::to_string(worst));
+}
+
+TEST(Renderer, OccluderHidesTargetInCoverage) {
+  Scene s = make_scene(320, 240);
+  ASSERT_NE(s.renderer, nullptr);
+  auto target = s.renderer->upload(make_box(Vec3f(0.5f, 0.5f, 1.7f), Vec3f(1, 0, 0)));
+  auto wall = s.renderer->upload(make_box(Vec3f(0.2f, 4.0f, 4.0f), Vec3f(0.5f, 0.5f, 0.5f)));
+  ASSERT_TRUE(target.ok() && wall.ok());
+  // Camera at the origin looking north (optical z = north).
+  const Pose3 T_world_cam((Mat3() << 0, 0, 1, 1, 0, 0, 0, 1, 0).finished(), Vec3(0, 0, -1));
+  DrawItem t;
+  t.mesh = *target;
+  t.role = DrawRole::kTarget;
+  t.T_world_object = translation(Vec3(10, 0, -0.85));
+  DrawItem w;
+  w.mesh = *wall;
+  w.T_world_object = translation(Vec3(5, 0, -1.0));
+  const cv::Rect all(0, 0, 320, 240);
+  cv::Mat rgba;
+  TargetCoverage open, hidden, behind;
+  ASSERT_TRUE(s.renderer->render(clip_from_world(s.camera, T_world_cam), {t}, Lighting{}, all, rgba, &open).ok());
+  EXPECT_GT(open.visible_px, 100);
+  EXPECT_EQ(open.visible_px, open.unoccluded_px);
+  // The red target is in the image: its pixels are red.
+  const cv::Vec4b c = rgba.at<cv::Vec4b>(open.visible_box_px.y + open.visible_box_px.height / 2,
+                                         open.visible_box_px.x + open.visible_box_px.width / 2);
+  EXPECT_GT(c[0], 100);
+  EXPECT_LT(c[1], 10);
+  ASSERT_TRUE(s.renderer->render(clip_from_world(s.camera, T_world_cam), {t, w}, Lighting{}, all, rgba, &hidden).ok());
+  EXPECT_EQ(hidden.visible_px, 0);
+  EXPECT_EQ(hidden.unoccluded_px, open.unoccluded_px);
+  EXPECT_TRUE(hidden.visible_box_px.empty());
+  // No red pixel survives in the image.
+  int red = 0;
+  for (int y = 0; y < rgba.rows; ++y)
+    for (int x = 0; x < rgba.cols; ++x) {
+      const cv::Vec4b p = rgba.at<cv::Vec4b>(y, x);
+      red += p[0] > 100 && p[1] < 30 && p[2] < 30;
+    }
+  EXPECT_EQ(red, 0);
+  // A wall behind the target hides nothing.
+  w.T_world_object = translation(Vec3(15, 0, -1.0));
+  ASSERT_TRUE(s.renderer->render(clip_from_world(s.camera, T_world_cam), {t, w}, Lighting{}, all, rgba, &behind).ok());
+  EXPECT_EQ(behind.visible_px, open.visible_px);
+}
+
+TEST(Renderer, RejectsBadInput) {
+  EXPECT_FALSE(Renderer::create(0, 10).ok());
+  Scene s = make_scene(32, 32);
+  ASSERT_NE(s.renderer, nullptr);
+  EXPECT_FALSE(s.renderer->upload(Mesh{}).ok());
+  EXPECT_FALSE(s.renderer->set_ground(GroundTexture{}).ok());
+}
+
+}  // namespace
+}  // namespace skytrack::sim
