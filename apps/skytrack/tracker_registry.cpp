@@ -1,12 +1,14 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "skytrack/vision/kcf_tracker.hpp"
 
 namespace skytrack::app {
 
 vision::TrackerRegistry make_tracker_registry() {
   vision::TrackerRegistry registry;
   vision::register_opencv_trackers(registry);
+  vision::register_kcf_trackers(registry);
   return registry;
 }
 

@@ -2,10 +2,23 @@ skytrack_add_module(NAME vision
   SOURCES
     src/tracker.cpp
     src/opencv_trackers.cpp
-  PUBLIC_DEPS skytrack::core opencv_core opencv_imgproc
+    src/fhog.cpp
+    src/fft.cpp
+    src/patch.cpp
+    src/scale_filter.cpp
+    src/kcf_tracker.cpp
+  PUBLIC_DEPS skytrack::core skytrack::detection opencv_core opencv_imgproc
   PRIVATE_DEPS opencv_tracking opencv_video
 )
 
 skytrack_add_test(NAME vision_test
   SOURCES test/tracker_registry_test.cpp
   DEPS skytrack::vision)
+
+skytrack_add_test(NAME kcf_test
+  SOURCES
+    test/fhog_test.cpp
+    test/fft_test.cpp
+    test/patch_test.cpp
+    test/kcf_tracker_test.cpp
+  DEPS skytrack::vision opencv_imgproc)

@@ -1,0 +1,212 @@
+#pragma once
+// skytrack's own KCF tracker with scale adaptation, target-loss detection and re-detection.
+//
+// Translation: the kernelized correlation filter of Henriques, Caseiro, Martins, Batista, "High-Speed
+// Tracking with Kernelized Correlation Filters", TPAMI 2015, with 31-channel fHOG features and the
+// Gaussian kernel (eq. 31), trained by kernel ridge regression in the Fourier domain (eq. 17),
+// evaluated over all cyclic shifts at once (eq. 22) and updated by linear interpolation (sec. 7).
+// Additions (each a parameter): a fixed template size, so that tiny targets (10 x 8 px drones in
+// 320 x 256 thermal video) are upsampled and large ones downsampled to one cost; a sub-cell peak by
+// a parabola through the peak and its neighbours along each axis; and the DSST scale filter
+// (scale_filter.hpp).
+//
+// Loss and re-detection follow seed 000, section III-B: the target is lost when the response peak
+// falls under loss_threshold (0.17 in the paper); between that and uncertain_threshold the status is
+// uncertain. While lost, the model is frozen and the reported box stays where the target was last
+// seen (status lost), and each frame a frame-difference moving-object detector with camera-motion
+// compensation (skytrack::detection::MotionDetector) proposes candidate windows of the target's
+// size centred on its blobs; each is scored by the KCF regression function and the best one above
+// redetect_threshold re-acquires the target, provided its response is also a clear single peak
+// (peak-to-sidelobe ratio of at least redetect_min_psr): on textured clutter the peak alone reaches
+// 0.2-0.25 by chance, with a flat response around it. The window at the last known position (carried along
+// with the estimated camera motion) is scored every frame too, and when the blobs leave budget to
+// spare, windows on square rings of growing radius around it are scored in turn ("a search that
+// widens around the last known position").
+
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <vector>
+
+#include "skytrack/detection/motion_detector.hpp"
+#include "skytrack/vision/fhog.hpp"
+#include "skytrack/vision/patch.hpp"
+#include "skytrack/vision/scale_filter.hpp"
+#include "skytrack/vision/tracker.hpp"
+
+namespace skytrack::vision {
+
+struct KcfParams {
+  // Translation filter: Henriques et al. TPAMI 2015, sec. 7 ("HOG" column of their parameters).
+  double padding = 1.5;              // window = (1 + padding) x target size; TPAMI 2015 sec. 7
+  double lambda = 1e-4;              // ridge regulariser, eq. 17; TPAMI 2015 sec. 7
+  double output_sigma_factor = 0.1;  // label sigma = sqrt(target area) x this / cell; TPAMI 2015 sec. 7
+  double interp_factor = 0.02;       // model interpolation rate per frame; TPAMI 2015 sec. 7 (HOG)
+  double kernel_sigma = 0.5;         // Gaussian kernel bandwidth, eq. 31; TPAMI 2015 sec. 7 (HOG)
+  int cell_size_px = 4;              // fHOG cell side, template pixels; TPAMI 2015 sec. 7
+  int hog_orientations = 9;          // fHOG orientations (31 channels); Felzenszwalb TPAMI 2010
+  bool colour_features = true;       // add per-cell Lab colour (grey frames: intensity) to fHOG; skytrack
+  double colour_weight = 1.0;        // scale of the colour channels against fHOG's; skytrack
+  double window_sigma_factor = 0.5;  // > 0: cosine window times a Gaussian of this x target size; 0: cosine only; tuned
+  int template_size_px = 96;         // sqrt of the window's area once resampled, template pixels; skytrack
+  int min_template_cells = 6;        // each template side spans at least this many cells; skytrack
+
+  // Translation search while tracking.
+  bool velocity_prediction = true;   // also search where the target's smoothed image velocity puts it; skytrack
+  double velocity_smoothing = 0.5;   // exponential smoothing weight of the newest displacement
+  bool local_search = true;          // an uncertain peak also searches the 8 windows one step around; skytrack
+  double local_search_step_factor = 0.75;  // their spacing, in target sizes
+
+  // Scale: DSST 1-D scale filter (Danelljan et al. TPAMI 2017).
+  bool scale_adaptation = true;      // estimate the target's scale every frame; skytrack (the paper has none)
+  double min_target_side_px = 4.0;   // the scale never shrinks the target's shorter side below this, image px
+  ScaleFilterParams scale;           // DSST parameters (section "scale")
+
+  // Loss detection: seed 000 sec. III-B.
+  double loss_threshold = 0.17;      // response peak under which the target is lost; seed 000 III-B
+  double relative_loss_factor = 0.4; // also lost when the peak falls under this x its running average (sudden occlusion); skytrack
+  double peak_average_rate = 0.1;    // update rate of that running average of the peak
+  double uncertain_threshold = 0.25; // peak under which the status is uncertain (and the model learns slower)
+  double uncertain_learning_factor = 1.0;  // interp_factor is multiplied by this while uncertain (0: frozen); tuned
+  double min_visible_fraction = 0.2; // a target box less visible than this in the image is lost
+  int psr_exclusion_cells = 2;       // PSR side lobe excludes this many cells around the peak (Bolme et al. CVPR 2010)
+
+  // Re-detection while lost: seed 000 sec. III-B.
+  bool redetection = true;           // run the re-detection while lost (else stay lost)
+  double redetect_threshold = 0.17;  // a candidate's response peak must reach this to re-acquire; seed 000 III-B
+  double redetect_relative_factor = 0.5;  // ... and this x the running average peak before the loss; skytrack
+  double redetect_min_psr = 12.0;    // ... and its peak-to-sidelobe ratio this: chance matches on clutter have flat responses
+  int max_candidates = 8;            // windows scored per frame while lost (blobs first, then the widening search)
+  double min_blob_area_ratio = 0.02; // blobs smaller than this x target area are ignored
+  double max_blob_area_ratio = 16.0; // blobs larger than this x target area are ignored
+  double search_step_factor = 1.0;   // widening search: ring spacing in target sizes
+  double max_search_radius_factor = 8.0;  // widening search: largest ring, in target sizes; then it restarts
+  detection::MotionDetectorParams motion;  // the moving-object detector (section "motion")
+
+  template <class V>
+  void visit(V& v) {
+    v.field("padding", padding, 0.0, 10.0);
+    v.field("lambda", lambda, 1e-10, 1.0);
+    v.field("output_sigma_factor", output_sigma_factor, 0.001, 1.0);
+    v.field("interp_factor", interp_factor, 0.0, 1.0);
+    v.field("kernel_sigma", kernel_sigma, 0.01, 100.0);
+    v.field("cell_size_px", cell_size_px, 1, 16);
+    v.field("hog_orientations", hog_orientations, 2, 36);
+    v.field("colour_features", colour_features);
+    v.field("colour_weight", colour_weight, 0.0, 100.0);
+    v.field("window_sigma_factor", window_sigma_factor, 0.0, 100.0);
+    v.field("template_size_px", template_size_px, 16, 1024);
+    v.field("min_template_cells", min_template_cells, 3, 256);
+    v.field("velocity_prediction", velocity_prediction);
+    v.field("velocity_smoothing", velocity_smoothing, 0.0, 1.0);
+    v.field("local_search", local_search);
+    v.field("local_search_step_factor", local_search_step_factor, 0.05, 10.0);
+    v.field("scale_adaptation", scale_adaptation);
+    v.field("min_target_side_px", min_target_side_px, 1.0, 1000.0);
+    v.section("scale", scale);
+    v.field("loss_threshold", loss_threshold, 0.0, 1.0);
+    v.field("relative_loss_factor", relative_loss_factor, 0.0, 1.0);
+    v.field("peak_average_rate", peak_average_rate, 0.0, 1.0);
+    v.field("uncertain_threshold", uncertain_threshold, 0.0, 1.0);
+    v.field("uncertain_learning_factor", uncertain_learning_factor, 0.0, 1.0);
+    v.field("min_visible_fraction", min_visible_fraction, 0.0, 1.0);
+    v.field("psr_exclusion_cells", psr_exclusion_cells, 0, 64);
+    v.field("redetection", redetection);
+    v.field("redetect_threshold", redetect_threshold, 0.0, 1.0);
+    v.field("redetect_relative_factor", redetect_relative_factor, 0.0, 1.0);
+    v.field("redetect_min_psr", redetect_min_psr, 0.0, 1000.0);
+    v.field("max_candidates", max_candidates, 1, 256);
+    v.field("min_blob_area_ratio", min_blob_area_ratio, 0.0, 1e6);
+    v.field("max_blob_area_ratio", max_blob_area_ratio, 0.0, 1e6);
+    v.field("search_step_factor", search_step_factor, 0.1, 10.0);
+    v.field("max_search_radius_factor", max_search_radius_factor, 0.0, 1000.0);
+    v.section("motion", motion);
+  }
+};
+
+// Checks cross-field consistency (thresholds ordered, blob ratios ordered, odd scale count, ...).
+Status validate(const KcfParams& params);
+
+class KcfTracker final : public Tracker {
+ public:
+  // params must pass validate() (an invariant check otherwise); use create() for untrusted params.
+  explicit KcfTracker(KcfParams params = {}, std::string name = "kcf");
+  static Result<std::unique_ptr<KcfTracker>> create(const KcfParams& params, std::string name = "kcf");
+
+  [[nodiscard]] std::string name() const override { return name_; }
+  Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override;
+  Result<TrackOutput> update(const cv::Mat& frame) override;
+  // The last translation response (CV_32F, template cells), shifted so that the centre cell
+  // (cols/2, rows/2) is the window's centre; the peak is at the found position. While lost: the
+  // response of the best re-detection candidate.
+  [[nodiscard]] cv::Mat response_map() const override;
+
+  [[nodiscard]] const KcfParams& params() const { return params_; }
+  [[nodiscard]] double scale() const { return scale_; }          // current size / initial size
+  [[nodiscard]] bool lost() const { return lost_; }
+  [[nodiscard]] cv::Size feature_cells() const { return cells_; }
+  // Motion detection of the last frame while lost (empty otherwise): for inspection and tests.
+  [[nodiscard]] const detection::MotionDetection& last_motion() const { return motion_; }
+
+ private:
+  struct Detection {
+    double peak = 0.0;
+    double psr = 0.0;
+    cv::Point2d centre_px;  // where the target is (window centre + sub-cell displacement)
+  };
+
+  void extract(const cv::Mat& frame, cv::Point2d centre, double scale, cv::Mat& spectra);
+  void colour_features(const cv::Mat& patch);
+  void kernel_correlation(const cv::Mat& xf, const cv::Mat& yf, cv::Mat& kf);
+  Detection detect(const cv::Mat& frame, cv::Point2d centre, double scale);
+  Detection locate(const cv::Mat& frame);
+  void train(const cv::Mat& frame, cv::Point2d centre, double scale, double rate);
+  [[nodiscard]] cv::Rect2d box_at(cv::Point2d centre, double scale) const;
+  [[nodiscard]] double visible_fraction(const cv::Rect2d& box, cv::Size image) const;
+  std::vector<cv::Point2d> candidates(const cv::Mat& frame);
+  bool redetect(const cv::Mat& frame, TrackOutput& out);
+
+  KcfParams params_;
+  std::string name_;
+  Fhog fhog_;
+  PatchSampler sampler_;
+  ScaleFilter scale_filter_;
+  detection::MotionDetector detector_;
+  detection::MotionDetection motion_;
+
+  bool initialised_ = false;
+  cv::Size2d target0_px_;       // target size at init
+  cv::Size2d window0_px_;       // window size at init, image px
+  cv::Size template_px_;        // window once resampled
+  cv::Size cells_;              // feature map size
+  int colour_channels_ = 0;     // 3 (Lab), 1 (intensity) or 0
+  int channels_ = 31;           // fHOG + colour channels
+  cv::Point2d centre_px_;       // target centre
+  double scale_ = 1.0;          // size / initial size
+  double min_scale_ = 0.0, max_scale_ = 0.0;
+  bool lost_ = false;
+  cv::Rect2d last_box_px_;      // last box while tracking (reported while lost)
+  cv::Point2d search_centre_px_;  // last known position, moved with the camera while lost
+  int sweep_index_ = 0;         // position in the widening search
+  cv::Point2d velocity_px_;     // smoothed image displacement per frame while tracking
+  double peak_average_ = 0.0;   // running average of the response peak while tracking (0: none yet)
+
+  // Model and constants.
+  cv::Mat yf_;         // label spectrum, cells
+  cv::Mat hann_;       // cosine window, cells
+  cv::Mat model_xf_;   // feature spectra (channels x cells rows)
+  cv::Mat model_alphaf_;
+  double model_xx_ = 0.0;  // sum of squares of the model features
+  // Buffers reused every frame.
+  std::vector<cv::Mat> colour_planes_;
+  cv::Mat colour_tmp_, lab_, labf_, lab_cells_;
+  cv::Mat patch_, hog_, windowed_, zf_, xf_, kf_, xyf_, xy_, k_, alphaf_, response_, best_response_, product_;
+};
+
+// Registers `kcf` (everything on) and `kcf-paper`, the ablation baseline: the paper's KCF (fHOG
+// only, cosine window, no scale, search at the last position only) with seed 000's loss detection
+// and re-detection by plain frame differencing (no camera-motion compensation). Both take a
+// KcfParams YAML map (for kcf-paper, over its own defaults).
+void register_kcf_trackers(TrackerRegistry& registry);
+
+}  // namespace skytrack::vision

@@ -1,0 +1,284 @@
+#include "skytrack/vision/kcf_tracker.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+#include "skytrack/core/params.hpp"
+#include "skytrack/core/random.hpp"
+
+namespace skytrack::vision {
+namespace {
+
+cv::Mat texture(cv::Size size, uint64_t seed, double blur_sigma, double contrast) {
+  Rng rng(seed, "texture");
+  cv::Mat noise(size, CV_32F);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) noise.at<float>(y, x) = float(rng.normal());
+  cv::GaussianBlur(noise, noise, cv::Size(), blur_sigma);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(noise, mean, stddev);
+  cv::Mat out;
+  noise.convertTo(out, CV_8U, contrast / stddev[0], 128.0 - contrast * mean[0] / stddev[0]);
+  return out;
+}
+
+cv::Point2d centre_of(const cv::Rect2d& b) { return {b.x + b.width / 2, b.y + b.height / 2}; }
+
+double iou(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double i = (a & b).area();
+  return i / (a.area() + b.area() - i);
+}
+
+// Warps an image by x' = s (x - c) + c + t (scale s about point c, then translation t).
+cv::Mat warp(const cv::Mat& img, double s, cv::Point2d c, cv::Point2d t) {
+  // OpenCV pixel-centre coordinates are box coordinates minus 0.5: the map is the same affine map.
+  const cv::Point2d cc(c.x - 0.5, c.y - 0.5);
+  const cv::Matx23d M(s, 0, (1 - s) * cc.x + t.x, 0, s, (1 - s) * cc.y + t.y);
+  cv::Mat out;
+  cv::warpAffine(img, out, M, img.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  return out;
+}
+
+// A textured image with a more contrasted textured object in `box`.
+cv::Mat scene_with_object(cv::Size size, const cv::Rect& box, uint64_t seed) {
+  cv::Mat img = texture(size, seed, 2.0, 30.0);
+  texture(box.size(), seed + 1, 1.2, 60.0).copyTo(img(box));
+  return img;
+}
+
+struct Track {
+  std::vector<TrackOutput> out;
+};
+
+TEST(KcfTracker, SubPixelAccuracyOnTranslatedPattern) {
+  const cv::Rect box(180, 130, 40, 32);
+  const cv::Mat base = scene_with_object({400, 300}, box, 10);
+  KcfTracker kcf;
+  ASSERT_TRUE(kcf.init(base, box).ok());
+  double max_err = 0, sum_err = 0;
+  int n = 0;
+  for (int k = 1; k <= 20; ++k) {
+    const cv::Point2d shift(0.37 * k, -0.23 * k);  // sub-pixel steps: never a whole pixel or cell
+    auto r = kcf.update(warp(base, 1.0, {0, 0}, shift));
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->status, TrackStatus::kTracking) << "frame " << k;
+    const cv::Point2d truth = centre_of(box) + shift;
+    const double err = cv::norm(centre_of(r->box_px) - truth);
+    max_err = std::max(max_err, err);
+    sum_err += err;
+    ++n;
+  }
+  EXPECT_LT(max_err, 0.5);
+  EXPECT_LT(sum_err / n, 0.25);
+}
+
+TEST(KcfTracker, SubPixelAccuracyOnTinyUpsampledTarget) {
+  // A 10 x 8 px target in a 320 x 256 frame: the template upsamples it about 3.8 times.
+  const cv::Rect box(150, 120, 10, 8);
+  const cv::Mat base = scene_with_object({320, 256}, box, 20);
+  KcfTracker kcf;
+  ASSERT_TRUE(kcf.init(base, box).ok());
+  double max_err = 0;
+  for (int k = 1; k <= 20; ++k) {
+    const cv::Point2d shift(-0.31 * k, 0.17 * k);
+    auto r = kcf.update(warp(base, 1.0, {0, 0}, shift));
+    ASSERT_TRUE(r.ok());
+    EXPECT_NE(r->status, TrackStatus::kLost) << "frame " << k;
+    max_err = std::max(max_err, cv::norm(centre_of(r->box_px) - (centre_of(box) + shift)));
+  }
+  EXPECT_LT(max_err, 0.5);
+}
+
+void check_scale(double step) {
+  const cv::Rect box(170, 120, 60, 48);
+  const cv::Mat base = scene_with_object({400, 300}, box, 30);
+  const cv::Point2d c = centre_of(box);
+  KcfTracker kcf;
+  ASSERT_TRUE(kcf.init(base, box).ok());
+  double s = 1.0;
+  for (int k = 1; k <= 25; ++k) {
+    s *= step;
+    auto r = kcf.update(warp(base, s, c, {0.2 * k, 0.1 * k}));
+    ASSERT_TRUE(r.ok());
+    ASSERT_NE(r->status, TrackStatus::kLost) << "frame " << k;
+    EXPECT_LT(cv::norm(centre_of(r->box_px) - (c + cv::Point2d(0.2 * k, 0.1 * k))), 1.0) << "frame " << k;
+  }
+  EXPECT_NEAR(kcf.scale() / s, 1.0, 0.03) << "true scale " << s;
+}
+
+TEST(KcfTracker, ScaleEstimateOnGrowingPattern) { check_scale(1.01); }
+TEST(KcfTracker, ScaleEstimateOnShrinkingPattern) { check_scale(1.0 / 1.01); }
+
+TEST(KcfTracker, FullOcclusionIsLostAndTheBoxDoesNotDrift) {
+  const cv::Size size(400, 300);
+  const cv::Mat background = texture(size, 40, 2.0, 15.0);
+  const cv::Mat object = texture({36, 30}, 41, 1.2, 60.0);
+  const cv::Mat occluder = texture({80, 70}, 42, 2.0, 30.0);
+  auto frame = [&](int k, bool occluded) {
+    cv::Mat f = background.clone();
+    object.copyTo(f(cv::Rect(150 + k / 2, 120, object.cols, object.rows)));
+    if (occluded) occluder.copyTo(f(cv::Rect(130, 100, occluder.cols, occluder.rows)));
+    return f;
+  };
+  KcfTracker kcf;
+  ASSERT_TRUE(kcf.init(frame(0, false), cv::Rect2d(150, 120, 36, 30)).ok());
+  cv::Rect2d last_tracked;
+  double last_peak = 0.0;
+  for (int k = 1; k < 20; ++k) {
+    auto r = kcf.update(frame(k, false));
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->status, TrackStatus::kTracking);
+    EXPECT_LT(cv::norm(centre_of(r->box_px) - cv::Point2d(150 + k / 2 + 18, 135)), 3.0) << "frame " << k;
+    last_tracked = r->box_px;
+    last_peak = r->confidence;
+  }
+  std::optional<cv::Rect2d> lost_box;
+  for (int k = 20; k < 40; ++k) {
+    auto r = kcf.update(frame(k, true));
+    ASSERT_TRUE(r.ok());
+    if (k == 20) {
+      EXPECT_EQ(r->status, TrackStatus::kLost) << "the target vanished under the occluder";
+      // Under the paper's absolute threshold or, here, a sudden fall of the peak.
+      EXPECT_TRUE(r->confidence < kcf.params().loss_threshold || r->confidence < kcf.params().relative_loss_factor * last_peak)
+          << r->confidence;
+    }
+    if (r->status == TrackStatus::kLost) {
+      if (!lost_box) lost_box = r->box_px;
+      EXPECT_EQ(r->box_px, *lost_box) << "frame " << k << ": the box drifted while lost";
+    } else {
+      ADD_FAILURE() << "frame " << k << ": re-acquired on the occluder (peak " << r->confidence << ")";
+    }
+  }
+  ASSERT_TRUE(lost_box.has_value());
+  EXPECT_EQ(*lost_box, last_tracked) << "while lost, the box is the last one seen";
+}
+
+TEST(KcfTracker, RedetectsReappearanceElsewhereWithCameraMotion) {
+  // The camera pans (the background moves 3 px right and 1.5 px up per frame) while the target
+  // crosses the frame to the right, leaves it, stays out of view for 10 frames and comes back in at
+  // the other side of the frame, 400 px from where it left.
+  const cv::Mat world = texture({900, 600}, 50, 2.0, 15.0);
+  const cv::Mat object = texture({30, 26}, 51, 1.2, 60.0);
+  const cv::Size frame_size(480, 360);
+  auto target_at = [](int k) {  // frame coordinates of the target's top-left corner
+    if (k < 35) return cv::Point2d(300 + 7.0 * k, 150 + 0.5 * k);
+    return cv::Point2d(80 - 2.0 * (k - 35), 250 - 1.0 * (k - 35));
+  };
+  auto truth = [&](int k) {
+    const cv::Point2d t = target_at(k);
+    return cv::Rect2d(std::lround(t.x), std::lround(t.y), object.cols, object.rows);
+  };
+  auto frame = [&](int k) {
+    const cv::Point2d cam(200 - 3.0 * k, 120 + 1.5 * k);  // world pixel at the frame's top-left
+    cv::Mat f = world(cv::Rect(int(std::lround(cam.x)), int(std::lround(cam.y)), frame_size.width, frame_size.height)).clone();
+    const cv::Rect box(truth(k));
+    const cv::Rect visible = box & cv::Rect(0, 0, frame_size.width, frame_size.height);
+    if (!visible.empty()) object(visible - box.tl()).copyTo(f(visible));
+    return f;
+  };
+  auto in_view = [&](int k) { return (truth(k) & cv::Rect2d(0, 0, frame_size.width, frame_size.height)).area() > 0; };
+
+  KcfTracker kcf;
+  ASSERT_TRUE(kcf.init(frame(0), truth(0)).ok());
+  int lost_at = -1, reacquired_at = -1;
+  for (int k = 1; k < 50; ++k) {
+    auto r = kcf.update(frame(k));
+    ASSERT_TRUE(r.ok());
+    const bool lost = r->status == TrackStatus::kLost;
+    if (k < 20) {
+      EXPECT_GT(iou(r->box_px, truth(k)), 0.6) << "frame " << k;
+    }
+    if (lost && lost_at < 0) lost_at = k;
+    if (!in_view(k)) {
+      EXPECT_TRUE(lost) << "frame " << k << ": the target is out of view";
+    }
+    if (k >= 35 && !lost && reacquired_at < 0) reacquired_at = k;
+    if (reacquired_at >= 0) {
+      EXPECT_GT(iou(r->box_px, truth(k)), 0.5) << "frame " << k;
+    }
+  }
+  EXPECT_GE(lost_at, 20);
+  EXPECT_GE(reacquired_at, 35);
+  EXPECT_LE(reacquired_at, 38) << "the reappearance was not re-detected quickly";
+}
+
+TEST(KcfTracker, AcceptsGreyAndBgrAndExposesTheResponse) {
+  const cv::Rect box(100, 80, 30, 24);
+  const cv::Mat grey = scene_with_object({300, 240}, box, 60);
+  cv::Mat bgr;
+  cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
+  for (const cv::Mat* f : std::initializer_list<const cv::Mat*>{&grey, &bgr}) {
+    KcfTracker kcf;
+    ASSERT_TRUE(kcf.init(*f, box).ok());
+    auto r = kcf.update(*f);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->status, TrackStatus::kTracking);
+    EXPECT_GT(r->confidence, 0.5);
+    ASSERT_TRUE(r->psr.has_value());
+    EXPECT_GT(*r->psr, 10.0);
+    const cv::Mat resp = kcf.response_map();
+    ASSERT_EQ(resp.size(), kcf.feature_cells());
+    cv::Point peak;
+    double max_value = 0;
+    cv::minMaxLoc(resp, nullptr, &max_value, nullptr, &peak);
+    EXPECT_EQ(peak, cv::Point(resp.cols / 2, resp.rows / 2));  // no motion: peak at the centre
+    EXPECT_NEAR(max_value, r->confidence, 1e-6);
+  }
+}
+
+TEST(KcfTracker, RejectsMisuse) {
+  KcfTracker kcf;
+  const cv::Mat f(100, 100, CV_8U, cv::Scalar(0));
+  auto r = kcf.update(f);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kFailedPrecondition);
+  EXPECT_FALSE(kcf.init(f, cv::Rect2d(200, 200, 10, 10)).ok());
+  EXPECT_FALSE(kcf.init(cv::Mat(), cv::Rect2d(0, 0, 10, 10)).ok());
+  ASSERT_TRUE(kcf.init(f, cv::Rect2d(40, 40, 10, 10)).ok());
+  EXPECT_FALSE(kcf.update(cv::Mat(100, 100, CV_16U)).ok());
+}
+
+TEST(KcfTracker, ParametersAreValidated) {
+  KcfParams p;
+  EXPECT_TRUE(validate(p).ok());
+  p.uncertain_threshold = 0.1;  // below the loss threshold
+  EXPECT_FALSE(validate(p).ok());
+  p = {};
+  p.scale.scale_count = 16;
+  EXPECT_FALSE(validate(p).ok());
+  p = {};
+  p.padding = -1.0;
+  auto s = validate(p);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("padding"), std::string::npos);
+  EXPECT_FALSE(KcfTracker::create(p).ok());
+}
+
+TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
+  TrackerRegistry registry;
+  register_kcf_trackers(registry);
+  ASSERT_TRUE(registry.contains("kcf"));
+  ASSERT_TRUE(registry.contains("kcf-paper"));
+  auto t = registry.create("kcf", YAML::Load("{loss_threshold: 0.2, uncertain_threshold: 0.3, motion: {diff_threshold: 20}}"));
+  ASSERT_TRUE(t.ok()) << t.error().message;
+  EXPECT_EQ((*t)->name(), "kcf");
+  auto* k = dynamic_cast<KcfTracker*>(t->get());
+  ASSERT_NE(k, nullptr);
+  EXPECT_EQ(k->params().loss_threshold, 0.2);
+  EXPECT_EQ(k->params().motion.diff_threshold, 20.0);
+  auto paper = registry.create("kcf-paper", YAML::Load("{motion: {diff_threshold: 25}}"));
+  ASSERT_TRUE(paper.ok()) << paper.error().message;
+  auto* kp = dynamic_cast<KcfTracker*>(paper->get());
+  EXPECT_FALSE(kp->params().scale_adaptation);
+  EXPECT_FALSE(kp->params().motion.compensate_motion);
+  EXPECT_EQ(kp->params().motion.diff_threshold, 25.0);
+  auto bad = registry.create("kcf", YAML::Load("{no_such_key: 1}"));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("no_such_key"), std::string::npos);
+  EXPECT_FALSE(registry.create("kcf", YAML::Load("{loss_threshold: 0.5}")).ok());  // above uncertain_threshold
+}
+
+}  // namespace
+}  // namespace skytrack::vision
