@@ -57,7 +57,7 @@ def main(argv):
         ax.set_ylabel(ylabel)
         ax.set_title(f"{name} plots of OPE" + (f" on {title}" if title else ""))
         ax.grid(True, color="0.85", linewidth=0.6)
-        ax.legend(loc="lower left" if key == "success" else "lower right", fontsize=8, framealpha=0.9)
+        ax.legend(loc="best", fontsize=8, framealpha=0.9)
         fig.tight_layout()
         path = os.path.join(out_dir, f"{key}.png")
         fig.savefig(path)

@@ -66,6 +66,7 @@ Metrics summarise(std::span<const FrameScore> frames) {
     m.gt_present_frames += f.gt_present ? 1 : 0;
     m.predicted_frames += f.predicted ? 1 : 0;
     state_sum += f.state_score;
+    m.absent_frames_silent += !f.gt_present && !f.predicted ? 1 : 0;
     if (!f.both()) continue;
     iou_sum += f.iou;
     for (int i = 0; i < kSuccessThresholds; ++i) s_count[i] += f.iou > success_threshold(i) ? 1 : 0;
@@ -93,6 +94,36 @@ Metrics summarise(std::span<const FrameScore> frames) {
   return m;
 }
 
+std::vector<AbsenceEpisode> absence_episodes(std::span<const FrameScore> frames) {
+  std::vector<AbsenceEpisode> out;
+  const int n = static_cast<int>(frames.size());
+  int i = 0;
+  while (i < n && !frames[static_cast<std::size_t>(i)].gt_present) ++i;  // absent before the first sighting: not an episode
+  while (i < n) {
+    if (frames[static_cast<std::size_t>(i)].gt_present) {
+      ++i;
+      continue;
+    }
+    AbsenceEpisode e;
+    e.first_frame = i;
+    while (i < n && !frames[static_cast<std::size_t>(i)].gt_present) {
+      e.silent_frames += frames[static_cast<std::size_t>(i)].predicted ? 0 : 1;
+      ++e.frames;
+      ++i;
+    }
+    e.target_returns = i < n;
+    for (int j = i; j < n && frames[static_cast<std::size_t>(j)].gt_present; ++j) {
+      const auto& f = frames[static_cast<std::size_t>(j)];
+      if (f.both() && f.iou > kReacquiredIou) {
+        e.reacquired_after = j - i;
+        break;
+      }
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
 Metrics compute_metrics(std::span<const MaybeBox> gt, std::span<const MaybeBox> pred) {
   const auto scores = score_frames(gt, pred);
   return summarise(scores);
@@ -115,6 +146,7 @@ Metrics mean_over_sequences(std::span<const Metrics> per_sequence) {
     m.succeeded_frames += s.succeeded_frames;
     m.succeeded_fraction += s.succeeded_fraction / n;
     m.state_accuracy += s.state_accuracy / n;
+    m.absent_frames_silent += s.absent_frames_silent;
     m.mean_iou += s.mean_iou / n;
     m.centre_error_frames += s.centre_error_frames;
     if (s.mean_centre_error_px) {

@@ -80,6 +80,7 @@ json metrics_json(const Metrics& m, bool with_curves) {
          {"succeeded_frames", m.succeeded_frames},
          {"succeeded_fraction", m.succeeded_fraction},
          {"state_accuracy", m.state_accuracy},
+         {"absent_frames_silent", m.absent_frames_silent},
          {"mean_iou", m.mean_iou}};
   if (with_curves) j["curves"] = curves_json(m);
   return j;
@@ -93,6 +94,17 @@ json timing_json(const Timing& t) {
               {"mean_update_ms", t.mean_update_ms},
               {"tracker_fps", t.tracker_fps},
               {"end_to_end_fps", t.end_to_end_fps}};
+}
+
+json absences_json(const std::vector<AbsenceEpisode>& episodes) {
+  json out = json::array();
+  for (const auto& e : episodes)
+    out.push_back(json{{"first_frame", e.first_frame},
+                       {"frames", e.frames},
+                       {"silent_frames", e.silent_frames},
+                       {"target_returns", e.target_returns},
+                       {"reacquired_after", e.reacquired_after ? json(*e.reacquired_after) : json(nullptr)}});
+  return out;
 }
 
 json thresholds_json() {
@@ -167,6 +179,7 @@ json build_summary_json(const BenchResult& r, const ReportContext& ctx) {
               {"timing", timing_json(run.timing)},
               {"lost_frames", run.lost_frames},
               {"uncertain_frames", run.uncertain_frames},
+              {"absences", absences_json(run.absences)},
               {"error", run.error ? json(*run.error) : json(nullptr)}};
       runs.push_back(jr);
     }
@@ -202,14 +215,15 @@ json build_curves_json(const BenchResult& r) {
 
 const char* kMetricHeader =
     "frames,gt_present_frames,predicted_frames,success_auc,precision_20px,norm_precision_0_2,mean_centre_error_px,"
-    "centre_error_frames,succeeded_frames,succeeded_fraction,state_accuracy,mean_iou";
+    "centre_error_frames,succeeded_frames,succeeded_fraction,state_accuracy,absent_frames_silent,mean_iou";
 const char* kTimingHeader = "init_ms,median_update_ms,mean_update_ms,tracker_fps,end_to_end_fps";
 
 std::string metric_cells(const Metrics& m) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}", m.frames, m.gt_present_frames, m.predicted_frames, csv_num(m.auc),
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}", m.frames, m.gt_present_frames, m.predicted_frames, csv_num(m.auc),
                      csv_num(m.precision_20px), csv_num(m.norm_precision_0_2),
                      m.mean_centre_error_px ? csv_num(*m.mean_centre_error_px, 3) : std::string(), m.centre_error_frames,
-                     m.succeeded_frames, csv_num(m.succeeded_fraction), csv_num(m.state_accuracy), csv_num(m.mean_iou));
+                     m.succeeded_frames, csv_num(m.succeeded_fraction), csv_num(m.state_accuracy), m.absent_frames_silent,
+                     csv_num(m.mean_iou));
 }
 
 std::string timing_cells(const Timing& t) {
@@ -230,7 +244,7 @@ std::string overall_csv(const BenchResult& r) {
 std::string per_sequence_csv(const BenchResult& r) {
   std::string out = std::string("sequence,tracker,") + kMetricHeader +
                     ",lost_frames,uncertain_frames,decode_ms," + kTimingHeader + ",error\n";
-  const std::size_t metric_cols = 12, timing_cols = 5;
+  const std::size_t metric_cols = 13, timing_cols = 5;
   for (const auto& seq : r.sequences) {
     for (std::size_t t = 0; t < r.trackers.size(); ++t) {
       if (seq.error) {
@@ -323,6 +337,44 @@ std::string per_sequence_table(const BenchResult& r, const std::string& title, c
   return out + "\n";
 }
 
+// One row per target absence (from the ground truth), one column per tracker: how many absent frames
+// it stayed silent on (reported lost), and after how many frames of the target's return it had it
+// again (IoU > 0.3).
+std::string absences_table(const BenchResult& r) {
+  std::string rows;
+  for (const auto& seq : r.sequences) {
+    if (seq.error || seq.runs.empty()) continue;
+    const auto& episodes = seq.runs.front().absences;
+    for (std::size_t k = 0; k < episodes.size(); ++k) {
+      const auto& e = episodes[k];
+      rows += fmt::format("| {} | {}-{} ({}) |", md(seq.spec.name), e.first_frame, e.first_frame + e.frames - 1, e.frames);
+      for (const auto& run : seq.runs) {
+        if (k >= run.absences.size()) {
+          rows += " - |";
+          continue;
+        }
+        const auto& a = run.absences[k];
+        std::string back = !a.target_returns           ? "target does not return"
+                           : a.reacquired_after        ? fmt::format("back after {}", *a.reacquired_after)
+                                                       : std::string("never back");
+        rows += fmt::format(" silent {}/{}, {} |", a.silent_frames, a.frames, back);
+      }
+      rows += "\n";
+    }
+  }
+  if (rows.empty()) return {};
+  std::string out = "### Target absences\n\nFrames the target is absent (frame range, length); per tracker the absent frames it "
+                    "gave no box on, and the frames after the target's return until IoU > 0.3.\n\n| Sequence | Absent frames |";
+  for (const auto& t : r.trackers) {
+    out += ' ';
+    out += md(t);
+    out += " |";
+  }
+  out += "\n| --- | --- |";
+  for (std::size_t i = 0; i < r.trackers.size(); ++i) out += " --- |";
+  return out + "\n" + rows + "\n";
+}
+
 std::string summary_markdown(const BenchResult& r, const ReportContext& ctx, const std::vector<std::string>& plot_files,
                              const std::vector<std::string>& plot_warnings) {
   const int failed = r.failed_sequences();
@@ -390,6 +442,8 @@ std::string summary_markdown(const BenchResult& r, const ReportContext& ctx, con
   out += per_sequence_table(r, "Median update time (ms)", Column{"", [](const TrackerRun& t) { return f2(t.timing.median_update_ms); },
                                                                   [](const TrackerRun& t) { return t.timing.median_update_ms; }, false});
   out += per_sequence_table(r, "End-to-end fps", Column{"", [](const TrackerRun& t) { return f1(t.timing.end_to_end_fps); }, {}, true});
+
+  out += absences_table(r);
 
   std::string failures;
   for (const auto& seq : r.sequences)

@@ -168,7 +168,9 @@ TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::strin
     }
   }
   run.predictions = predictions_of(run.frames, policy);
-  run.metrics = compute_metrics(sequence.gt.boxes, run.predictions);
+  const auto scores = score_frames(sequence.gt.boxes, run.predictions);
+  run.metrics = summarise(scores);
+  run.absences = absence_episodes(scores);
   run.timing = make_timing(update_ms, init_ms, sequence.decode_ms, n);
   return run;
 }

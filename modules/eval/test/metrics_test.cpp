@@ -110,6 +110,26 @@ TEST(Metrics, StateAccuracyWithAbsentFrames) {
   EXPECT_FALSE(m.mean_centre_error_px.has_value());
 }
 
+TEST(Metrics, AbsenceEpisodesAndReacquisition) {
+  const cv::Rect2d g(0, 0, 10, 10), off(40, 40, 10, 10), half(5, 0, 10, 10);  // IoU 1, 0, 1/3
+  // frame: 0 absent (before the first sighting), 1-2 present, 3-5 absent, 6-9 present, 10 absent to the end.
+  const std::vector<MaybeBox> gt = {std::nullopt, g, g, std::nullopt, std::nullopt, std::nullopt, g, g, g, g, std::nullopt};
+  const std::vector<MaybeBox> pred = {std::nullopt, g, g, std::nullopt, off, std::nullopt, off, off, half, g, g};
+  const auto scores = score_frames(gt, pred);
+  const auto episodes = absence_episodes(scores);
+  ASSERT_EQ(episodes.size(), 2u);
+  EXPECT_EQ(episodes[0].first_frame, 3);
+  EXPECT_EQ(episodes[0].frames, 3);
+  EXPECT_EQ(episodes[0].silent_frames, 2);
+  EXPECT_TRUE(episodes[0].target_returns);
+  ASSERT_TRUE(episodes[0].reacquired_after.has_value());
+  EXPECT_EQ(*episodes[0].reacquired_after, 2);  // frame 8: IoU 1/3 > 0.3
+  EXPECT_EQ(episodes[1].first_frame, 10);
+  EXPECT_FALSE(episodes[1].target_returns);
+  EXPECT_FALSE(episodes[1].reacquired_after.has_value());
+  EXPECT_EQ(summarise(scores).absent_frames_silent, 3);  // frames 0, 3, 5
+}
+
 TEST(Metrics, InvalidPredictionBoxesAreNoPrediction) {
   const cv::Rect2d g(0, 0, 10, 10);
   const std::vector<MaybeBox> gt = {g, g, g};

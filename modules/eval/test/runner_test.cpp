@@ -193,6 +193,10 @@ TEST(RunBenchmark, LostReportsAndStateAccuracy) {
   EXPECT_DOUBLE_EQ(lost.metrics.state_accuracy, 1.0);  // exact on present frames, silent on absent ones
   EXPECT_EQ(lost.metrics.predicted_frames, 3);
   EXPECT_DOUBLE_EQ(lost.metrics.precision_20px, 0.5);  // absent frames stay in the denominator
+  ASSERT_EQ(lost.absences.size(), 1u);
+  EXPECT_EQ(lost.absences[0].first_frame, 3);
+  EXPECT_EQ(lost.absences[0].silent_frames, 3);
+  EXPECT_FALSE(lost.absences[0].target_returns);
   const auto& still = empty->sequences[0].runs[1];
   EXPECT_DOUBLE_EQ(still.metrics.state_accuracy, 0.5);  // a box on absent frames scores 0 there
   EXPECT_DOUBLE_EQ(still.metrics.precision_20px, 0.5);

@@ -41,6 +41,7 @@ inline constexpr int kNormPrecisionThresholds = 51;   // normalised centre error
 inline constexpr int kPrecisionIndex = 20;            // 20 px (OTB)
 inline constexpr int kNormPrecisionIndex = 20;        // 0.2 (LaSOT)
 inline constexpr double kSucceededIou = 0.5;          // seed 004 Table 3 and PASCAL VOC overlap criterion
+inline constexpr double kReacquiredIou = 0.3;         // "back on the target": issue 2's person9 criterion
 
 // Thresholds computed as numpy.arange computes them (start + i * step), so ties resolve as in pysot.
 constexpr double success_threshold(int i) { return i * 0.05; }
@@ -83,8 +84,21 @@ struct Metrics {
   int succeeded_frames = 0;                         // frames with IoU > 0.5
   double succeeded_fraction = 0.0;                  // succeeded_frames / frames
   double state_accuracy = 0.0;                      // Anti-UAV SA
+  int absent_frames_silent = 0;                     // absent frames without a prediction (tracker said "lost")
   double mean_iou = 0.0;                            // mean IoU over all frames (failures count 0)
 };
+
+// A run of frames without the target after it had been seen (occlusion, out of view), and how the
+// tracker handled it: how many of those frames it stayed silent on, and how many frames after the
+// target's return it first overlapped it again with IoU > 0.3 (0 = on the frame of return).
+struct AbsenceEpisode {
+  int first_frame = 0;                 // first absent frame
+  int frames = 0;                      // length of the absence
+  int silent_frames = 0;               // absent frames without a prediction
+  std::optional<int> reacquired_after; // none: never re-acquired (or the sequence ends absent)
+  bool target_returns = false;         // the target is present again before the sequence ends
+};
+std::vector<AbsenceEpisode> absence_episodes(std::span<const FrameScore> frames);
 
 Metrics summarise(std::span<const FrameScore> frames);
 Metrics compute_metrics(std::span<const MaybeBox> gt, std::span<const MaybeBox> pred);

@@ -72,6 +72,7 @@ struct TrackerRun {
   Timing timing;
   int lost_frames = 0;                // frames reported lost
   int uncertain_frames = 0;           // frames reported uncertain
+  std::vector<AbsenceEpisode> absences;  // target absences and the tracker's behaviour through them
   std::optional<std::string> error;   // tracker failure on this sequence (message names the frame)
 };
 
