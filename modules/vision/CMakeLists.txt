@@ -6,6 +6,7 @@ skytrack_add_module(NAME vision
     src/fft.cpp
     src/patch.cpp
     src/scale_filter.cpp
+    src/colour_model.cpp
     src/kcf_tracker.cpp
   PUBLIC_DEPS skytrack::core skytrack::detection opencv_core opencv_imgproc
   PRIVATE_DEPS opencv_tracking opencv_video
@@ -20,5 +21,6 @@ skytrack_add_test(NAME kcf_test
     test/fhog_test.cpp
     test/fft_test.cpp
     test/patch_test.cpp
+    test/colour_model_test.cpp
     test/kcf_tracker_test.cpp
   DEPS skytrack::vision opencv_imgproc)

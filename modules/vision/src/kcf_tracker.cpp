@@ -79,6 +79,11 @@ Result<std::unique_ptr<KcfTracker>> KcfTracker::create(const KcfParams& params, 
   return std::make_unique<KcfTracker>(params, std::move(name));
 }
 
+cv::Rect2d KcfTracker::window_at(cv::Point2d centre, double scale) const {
+  const double w = window0_px_.width * scale, h = window0_px_.height * scale;
+  return {centre.x - w / 2.0, centre.y - h / 2.0, w, h};
+}
+
 cv::Rect2d KcfTracker::box_at(cv::Point2d centre, double scale) const {
   const double w = target0_px_.width * scale, h = target0_px_.height * scale;
   return {centre.x - w / 2.0, centre.y - h / 2.0, w, h};
@@ -151,6 +156,9 @@ Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   motion_ = {};
   lost_ = false;
   last_box_px_ = box_at(centre_px_, scale_);
+  colour_model_.reset();
+  colour_model_.learn(frame, last_box_px_, 1.0);
+  colour_score_average_ = colour_model_.score(frame, last_box_px_);
   search_centre_px_ = centre_px_;
   sweep_index_ = 0;
   velocity_px_ = {};
@@ -365,7 +373,9 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   for (const auto& c : candidates(frame)) {
     const Detection d = detect(frame, c, scale_);
     const cv::Rect2d box = box_at(d.centre_px, scale_);
-    const bool qualifies = d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction;
+    const bool qualifies = d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction &&
+                           (params_.redetect_colour_factor <= 0.0 ||
+                            colour_model_.score(frame, box) >= params_.redetect_colour_factor * colour_score_average_);
     if (qualifies && d.peak > best.peak) {
       best = d;
       response_.copyTo(best_response_);
@@ -375,13 +385,14 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
       if (best.peak < 0.0) response_.copyTo(best_response_);
     }
   }
-  if (best.peak < 0.0) best = best_any;
+  const bool best_qualifies = best.peak >= 0.0;
+  if (!best_qualifies) best = best_any;
   best_response_.copyTo(response_);
   out.confidence = std::max(0.0, best.peak);
   out.psr = best.psr;
   const cv::Rect2d box = box_at(best.centre_px, scale_);
   const double needed = std::max(params_.redetect_threshold, params_.redetect_relative_factor * peak_average_);
-  if (best.peak >= needed && best.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction) {
+  if (best_qualifies && best.peak >= needed) {
     lost_ = false;
     centre_px_ = best.centre_px;
     velocity_px_ = {};
@@ -445,6 +456,11 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
       }
       last_box_px_ = box_at(centre_px_, scale_);
       out.box_px = last_box_px_;
+      if (!uncertain && params_.redetect_colour_factor > 0.0) {
+        const double a = params_.peak_average_rate;
+        colour_score_average_ = (1.0 - a) * colour_score_average_ + a * colour_model_.score(frame, last_box_px_);
+        colour_model_.learn(frame, last_box_px_, params_.colour_model_rate);
+      }
     }
   } else if (params_.redetection) {
     redetect(frame, out);

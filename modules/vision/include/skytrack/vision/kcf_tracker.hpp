@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "skytrack/detection/motion_detector.hpp"
+#include "skytrack/vision/colour_model.hpp"
 #include "skytrack/vision/fhog.hpp"
 #include "skytrack/vision/patch.hpp"
 #include "skytrack/vision/scale_filter.hpp"
@@ -46,7 +47,7 @@ struct KcfParams {
   int cell_size_px = 4;              // fHOG cell side, template pixels; TPAMI 2015 sec. 7
   int hog_orientations = 9;          // fHOG orientations (31 channels); Felzenszwalb TPAMI 2010
   bool colour_features = true;       // add per-cell Lab colour (grey frames: intensity) to fHOG; skytrack
-  double colour_weight = 1.0;        // scale of the colour channels against fHOG's; skytrack
+  double colour_weight = 2.0;        // scale of the colour channels against fHOG's; skytrack, tuned
   double window_sigma_factor = 0.5;  // > 0: cosine window times a Gaussian of this x target size; 0: cosine only; tuned
   int template_size_px = 96;         // sqrt of the window's area once resampled, template pixels; skytrack
   int min_template_cells = 6;        // each template side spans at least this many cells; skytrack
@@ -75,6 +76,8 @@ struct KcfParams {
   bool redetection = true;           // run the re-detection while lost (else stay lost)
   double redetect_threshold = 0.17;  // a candidate's response peak must reach this to re-acquire; seed 000 III-B
   double redetect_relative_factor = 0.5;  // ... and this x the running average peak before the loss; skytrack
+  double redetect_colour_factor = 0.8;  // ... and its colour score (colour_model.hpp) this x the tracked average (0: off)
+  double colour_model_rate = 0.02;   // learning rate of that colour model while tracking
   double redetect_min_psr = 12.0;    // ... and its peak-to-sidelobe ratio this: chance matches on clutter have flat responses
   int max_candidates = 8;            // windows scored per frame while lost (blobs first, then the widening search)
   double min_blob_area_ratio = 0.02; // blobs smaller than this x target area are ignored
@@ -114,6 +117,8 @@ struct KcfParams {
     v.field("redetection", redetection);
     v.field("redetect_threshold", redetect_threshold, 0.0, 1.0);
     v.field("redetect_relative_factor", redetect_relative_factor, 0.0, 1.0);
+    v.field("redetect_colour_factor", redetect_colour_factor, 0.0, 2.0);
+    v.field("colour_model_rate", colour_model_rate, 0.0, 1.0);
     v.field("redetect_min_psr", redetect_min_psr, 0.0, 1000.0);
     v.field("max_candidates", max_candidates, 1, 256);
     v.field("min_blob_area_ratio", min_blob_area_ratio, 0.0, 1e6);
@@ -162,6 +167,7 @@ class KcfTracker final : public Tracker {
   Detection locate(const cv::Mat& frame);
   void train(const cv::Mat& frame, cv::Point2d centre, double scale, double rate);
   [[nodiscard]] cv::Rect2d box_at(cv::Point2d centre, double scale) const;
+  [[nodiscard]] cv::Rect2d window_at(cv::Point2d centre, double scale) const;
   [[nodiscard]] double visible_fraction(const cv::Rect2d& box, cv::Size image) const;
   std::vector<cv::Point2d> candidates(const cv::Mat& frame);
   bool redetect(const cv::Mat& frame, TrackOutput& out);
@@ -190,6 +196,8 @@ class KcfTracker final : public Tracker {
   int sweep_index_ = 0;         // position in the widening search
   cv::Point2d velocity_px_;     // smoothed image displacement per frame while tracking
   double peak_average_ = 0.0;   // running average of the response peak while tracking (0: none yet)
+  ColourModel colour_model_;    // verifies re-detection candidates
+  double colour_score_average_ = 0.5;  // running average of the tracked box's colour score
 
   // Model and constants.
   cv::Mat yf_;         // label spectrum, cells
