@@ -248,7 +248,7 @@ camera:
     latency_ms: 60
     latency_jitter_ms: 10
   renderer:
-    threads: 1
+    threads: 0
 sensors:
   attitude:
     enabled: true

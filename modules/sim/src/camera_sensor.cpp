@@ -16,43 +16,6 @@ uint64_t splitmix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Inverse of the standard normal CDF (Acklam's rational approximation, relative error < 1.2e-9).
-double inverse_normal_cdf(double p) {
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-                                 1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
-  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                                 6.680131188771972e+01, -1.328068155288572e+01};
-  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                                 -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
-  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
-                                 3.754408661907416e+00};
-  const double pl = 0.02425;
-  if (p < pl) {
-    const double q = std::sqrt(-2 * std::log(p));
-    return (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
-  }
-  if (p > 1 - pl) {
-    const double q = std::sqrt(-2 * std::log(1 - p));
-    return -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-           ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1);
-  }
-  const double q = p - 0.5, r = q * q;
-  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
-         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1);
-}
-
-// Standard-normal quantiles at the centres of 65536 equal-probability bins: a 16-bit uniform draws a
-// normal value exactly distributed up to the bin width.
-const std::array<float, 65536>& normal_table() {
-  static const std::array<float, 65536> table = [] {
-    std::array<float, 65536> t{};
-    for (std::size_t i = 0; i < t.size(); ++i) t[i] = static_cast<float>(inverse_normal_cdf((static_cast<double>(i) + 0.5) / 65536.0));
-    return t;
-  }();
-  return table;
-}
-
 }  // namespace
 
 bool FrameLink::drop_next() {
@@ -93,31 +56,43 @@ cv::Mat motion_blur_kernel(const Vec2& displacement_px) {
   return k / cv::sum(k)[0];
 }
 
-void apply_exposure_and_noise(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_seed,
-                              cv::Mat& bgr_out) {
-  CV_Assert(rgba.type() == CV_8UC4);
-  bgr_out.create(rgba.rows, rgba.cols, CV_8UC3);
-  float mean_lut[256], sigma_lut[256];
-  for (int i = 0; i < 256; ++i) {
-    const double s = std::min(gain * i, 255.0);
-    mean_lut[i] = static_cast<float>(gain * i + 0.5);  // + 0.5: rounding when truncated below
-    sigma_lut[i] = static_cast<float>(std::sqrt(noise.read_sigma_dn * noise.read_sigma_dn + noise.shot_gain_dn * s));
-  }
-  const auto& z = normal_table();
-  const bool noiseless = noise.read_sigma_dn == 0.0 && noise.shot_gain_dn == 0.0;
-  for (int y = 0; y < rgba.rows; ++y) {
-    const uint8_t* in = rgba.ptr<uint8_t>(y);
-    uint8_t* out = bgr_out.ptr<uint8_t>(y);
-    for (int x = 0; x < rgba.cols; ++x) {
-      const uint64_t h = noiseless ? 0 : splitmix64(frame_seed ^ (static_cast<uint64_t>(y) << 32 | static_cast<uint32_t>(x)));
-      for (int c = 0; c < 3; ++c) {
-        const uint8_t v = in[4 * x + (2 - c)];  // RGBA -> BGR
-        float o = mean_lut[v];
-        if (!noiseless) o += sigma_lut[v] * z[(h >> (16 * c)) & 0xFFFF];
-        out[3 * x + c] = static_cast<uint8_t>(std::clamp(o, 0.0f, 255.0f));
-      }
+ImageNoise::ImageNoise(int width_px, int height_px, uint64_t seed) : seed_(seed) {
+  Rng rng(seed, "camera_noise");
+  for (int p = 0; p < kPlanes; ++p) {
+    cv::Mat plane(height_px + kSlack, width_px + kSlack, CV_8SC3);
+    for (int y = 0; y < plane.rows; ++y) {
+      int8_t* row = plane.ptr<int8_t>(y);
+      for (int x = 0; x < plane.cols * 3; ++x)
+        row[x] = static_cast<int8_t>(std::clamp(std::lround(rng.normal() * kZScale), -127l, 127l));
     }
+    planes_.push_back(plane);
   }
+}
+
+void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index,
+                       cv::Mat& bgr_out) {
+  CV_Assert(rgba.type() == CV_8UC4);
+  cv::cvtColor(rgba, bgr_, cv::COLOR_RGBA2BGR);
+  cv::Mat lut(1, 256, CV_8U);
+  for (int i = 0; i < 256; ++i) lut.at<uint8_t>(i) = cv::saturate_cast<uint8_t>(gain * i);
+  if (noise.read_sigma_dn == 0.0 && noise.shot_gain_dn == 0.0) {
+    cv::LUT(bgr_, lut, bgr_out);
+    return;
+  }
+  cv::LUT(bgr_, lut, exposed_);
+  // sigma * 64 per exposed level (int16).
+  cv::Mat sigma_lut(1, 256, CV_16S);
+  for (int i = 0; i < 256; ++i)
+    sigma_lut.at<int16_t>(i) = cv::saturate_cast<int16_t>(
+        64.0 * std::sqrt(noise.read_sigma_dn * noise.read_sigma_dn + noise.shot_gain_dn * i));
+  cv::LUT(exposed_, sigma_lut, sigma_);
+  const uint64_t h = splitmix64(seed_ ^ splitmix64(frame_index + 0x51ED5EEDull));
+  const cv::Mat& plane = planes_[h % kPlanes];
+  const int ox = static_cast<int>((h >> 8) % (kSlack + 1)), oy = static_cast<int>((h >> 24) % (kSlack + 1));
+  CV_Assert(plane.cols >= rgba.cols + ox && plane.rows >= rgba.rows + oy);
+  plane(cv::Rect(ox, oy, rgba.cols, rgba.rows)).convertTo(z16_, CV_16S);
+  cv::multiply(sigma_, z16_, n16_, 1.0 / (64.0 * kZScale), CV_16S);
+  cv::add(exposed_, n16_, bgr_out, cv::noArray(), CV_8U);
 }
 
 double mean_level(const cv::Mat& rgba) {

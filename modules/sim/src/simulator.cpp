@@ -13,13 +13,6 @@ namespace {
 int64_t period_ns(double hz) { return static_cast<int64_t>(std::llround(1e9 / hz)); }
 int64_t tick_ns(int64_t k, double hz) { return static_cast<int64_t>(std::llround(static_cast<double>(k) * 1e9 / hz)); }
 
-uint64_t mix(uint64_t a, uint64_t b) {
-  uint64_t x = a ^ (b + 0x9E3779B97F4A7C15ull + (a << 6) + (a >> 2));
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
 Pose3 interpolate(const Pose3& a, const Pose3& b, double s) {
   return {a.rotation().slerp(s, b.rotation()), a.translation() + s * (b.translation() - a.translation())};
 }
@@ -110,6 +103,7 @@ Result<std::unique_ptr<Simulator>> Simulator::create(const Scenario& scenario, s
     auto r = Renderer::create(canvas_w, canvas_h, sc.camera.renderer);
     if (!r) return r.error();
     S.renderer_ = std::move(*r);
+    S.noise_ = std::make_unique<ImageNoise>(k.width_px, k.height_px, S.seed_);
     auto ground = S.world_.make_ground_texture(S.seed_);
     if (!ground) return ground.error();
     if (auto st = S.renderer_->set_ground(*ground); !st) return st.error();
@@ -321,8 +315,7 @@ Status Simulator::render_frame(int64_t t_ns, const Pose3& T_world_cam, const Tar
     std::swap(rgba, scratch_blur_);
   }
   const double gain = exposure_gain_;
-  apply_exposure_and_noise(rgba, gain, sc.camera.noise, mix(mix(seed_, 0x6e6f697365ull), static_cast<uint64_t>(frame.index)),
-                           frame.image_bgr);
+  noise_->apply(rgba, gain, sc.camera.noise, static_cast<uint64_t>(frame.index), frame.image_bgr);
   frame.exposure_gain = gain;
   // Auto exposure: the gain follows target / raw mean with a first-order lag.
   const ExposureParams& ex = sc.camera.exposure;

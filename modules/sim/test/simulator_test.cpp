@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -429,6 +430,76 @@ TEST(Simulator, TargetsOfEveryKindRender) {
     EXPECT_TRUE(o->frames[0].target.in_fov) << static_cast<int>(kind);
     EXPECT_GT(o->frames[0].target.visible_px, 20) << static_cast<int>(kind);
   }
+}
+
+}  // namespace
+}  // namespace skytrack::sim
+
+namespace skytrack::sim {
+namespace {
+
+// With a distorted calibration the renderer draws an ideal canvas that is remapped: the rendered target
+// still lands on the distorted projection (centroid of the distorted outline) within 0.5 px.
+TEST(Simulator, DistortedCalibrationRendersWhereTheModelProjects) {
+  const std::string calib = (std::filesystem::temp_directory_path() / "skytrack_sim_calib_test.yaml").string();
+  {
+    std::ofstream f(calib);
+    f << "image_width: 640\nimage_height: 360\n"
+         "camera_matrix: {rows: 3, cols: 3, data: [520, 0, 319.5, 0, 520, 179.5, 0, 0, 1]}\n"
+         "distortion_coefficients: {rows: 1, cols: 5, data: [-0.3, 0.1, 0.0, 0.0, 0.0]}\n";
+  }
+  Scenario sc = clean_image(small_scenario(0.2));
+  sc.world.random_trees.count = 0;
+  sc.world.occluders.clear();
+  sc.camera.calibration_file = calib;
+  sc.target.kind = TargetKind::kRectangle;
+  sc.target.appearance.primary_rgb = {1.0, 0.0, 0.0};
+  sc.target.motion = TargetMotion::kConstantVelocity;
+  sc.target.constant_velocity = {0.0, 0.0};
+  sc.target.start_n_m = 1.15;   // near the top-left corner of a nadir view from 6 m
+  sc.target.start_e_m = -2.42;
+  sc.vehicle.initial = {0.0, 0.0, 6.0, 0.0};
+  sc.gimbal.initial_pitch_deg = -90.0;
+  auto sim = make(sc);
+  ASSERT_TRUE(sim);
+  ASSERT_TRUE(sim->camera().has_distortion());
+  auto o = sim->advance();
+  ASSERT_TRUE(o.ok() && !o->frames.empty());
+  const SimFrame& f = o->frames[0];
+  ASSERT_EQ(f.image_bgr.cols, 640);
+  ASSERT_EQ(f.image_bgr.rows, 360);
+  cv::Mat mask;
+  cv::inRange(f.image_bgr, cv::Scalar(0, 0, 120), cv::Scalar(40, 40, 255), mask);
+  const cv::Moments m = cv::moments(mask, true);
+  ASSERT_GT(m.m00, 200.0);
+  const Vec2 centroid(m.m10 / m.m00, m.m01 / m.m00);
+  // Distorted outline of the top face, 50 points per edge, and its area centroid.
+  std::vector<Vec2> poly;
+  const Vec2 corners[] = {{0.25, 0.175}, {0.25, -0.175}, {-0.25, -0.175}, {-0.25, 0.175}};
+  for (int e = 0; e < 4; ++e)
+    for (int i = 0; i < 50; ++i) {
+      const Vec2 c = corners[e] + (corners[(e + 1) % 4] - corners[e]) * (i / 50.0);
+      const auto uv = sim->camera().project(f.truth.T_world_cam.inverse() * Vec3(1.15 + c.x(), -2.42 + c.y(), -0.011));
+      ASSERT_TRUE(uv.has_value());
+      poly.push_back(*uv);
+    }
+  double area = 0.0;
+  Vec2 c = Vec2::Zero();
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[(i + 1) % poly.size()];
+    const double cross = a.x() * b.y() - b.x() * a.y();
+    area += 0.5 * cross;
+    c += (a + b) * cross;
+  }
+  c /= 6.0 * area;
+  EXPECT_LT((centroid - c).norm(), 0.5) << centroid.transpose() << " vs " << c.transpose();
+  // Without distortion the target would be elsewhere: the test is sensitive to it.
+  const Vec3 pc = f.truth.T_world_cam.inverse() * Vec3(1.15, -2.42, -0.011);
+  const Vec2 ideal(520 * pc.x() / pc.z() + 319.5, 520 * pc.y() / pc.z() + 179.5);
+  EXPECT_GT((ideal - c).norm(), 5.0);
+  EXPECT_TRUE(f.target.visible_box_px.contains(cv::Point2d(c.x(), c.y())));
+  std::filesystem::remove(calib);
 }
 
 }  // namespace

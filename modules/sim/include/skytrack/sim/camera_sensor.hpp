@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
 
 #include "skytrack/core/geometry.hpp"
 #include "skytrack/core/random.hpp"
@@ -96,11 +97,25 @@ class FrameLink {
 // half a pixel. Normalised, odd size, anti-aliased along the segment.
 cv::Mat motion_blur_kernel(const Vec2& displacement_px);
 
-// Exposure and noise in one pass: out = clamp(round(gain * in + sigma(gain * in) * z)), with
-// sigma^2 = read^2 + shot_gain * signal and z standard normal from a counter-based generator keyed by
-// (frame_seed, pixel), so a frame's noise does not depend on what was drawn before. RGBA in, BGR out.
-void apply_exposure_and_noise(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_seed,
-                              cv::Mat& bgr_out);
+// Exposure and sensor noise: out = saturate(round(gain * in) + sigma(signal) * z), with
+// sigma^2 = read^2 + shot_gain * signal (signal = the exposed value) and z standard normal. z comes from
+// a bank of 4 noise planes drawn once from Rng(seed, "camera_noise"); each frame reads a window of one
+// plane chosen by a hash of (seed, frame index), so frames are reproducible one by one and their noise is
+// independent up to the 1/4356 chance that two frames pick the same window. Vectorised OpenCV
+// operations keep this well under a millisecond at 640x360. RGBA in, BGR out.
+class ImageNoise {
+ public:
+  ImageNoise(int width_px, int height_px, uint64_t seed);
+  void apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index, cv::Mat& bgr_out);
+
+ private:
+  static constexpr int kPlanes = 4;
+  static constexpr int kSlack = 32;   // window offsets 0..kSlack in each direction
+  static constexpr double kZScale = 16.0;
+  uint64_t seed_;
+  std::vector<cv::Mat> planes_;  // CV_8SC3, z * 16
+  cv::Mat bgr_, exposed_, sigma_, z16_, n16_;
+};
 
 // Mean level of an RGBA image on a sparse grid (for auto exposure).
 double mean_level(const cv::Mat& rgba);

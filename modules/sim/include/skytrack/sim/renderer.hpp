@@ -3,8 +3,10 @@
 //
 // One OpenGL 3.3 core context per Renderer, used from the thread that calls render(). llvmpipe's own
 // rasteriser threads are set by RendererParams::threads through LP_NUM_THREADS, which Mesa reads when the
-// EGL display is first initialised in the process: the default 1 keeps rendering on one core and makes
-// frame times comparable. The first Renderer created in a process decides it for the whole process.
+// EGL display is first initialised in the process. The default 0 makes llvmpipe rasterise on the calling
+// thread itself: one render thread in all, on one core, so frame times are comparable and CPU time of the
+// simulation thread is the whole cost (1 would add one worker thread that the caller waits for). The first
+// Renderer created in a process decides it for the whole process.
 //
 // Pixels: the projection maps pixel u's centre to window x = u + 0.5 and v to window y = v + 0.5, so the
 // framebuffer's first row read back is the image's top row (no flip) and a point lands exactly where
@@ -25,7 +27,7 @@
 namespace skytrack::sim {
 
 struct RendererParams {
-  int threads = 1;  // llvmpipe rasteriser threads (LP_NUM_THREADS); 1: one render thread (issue 3)
+  int threads = 0;  // llvmpipe worker threads (LP_NUM_THREADS); 0: rasterise on the calling thread (issue 3: one render thread)
   template <class V>
   void visit(V& v) {
     v.field("threads", threads, 0, 64);

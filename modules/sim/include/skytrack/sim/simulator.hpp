@@ -125,6 +125,7 @@ class Simulator {
   PinholeCamera camera_;
   std::unique_ptr<SensorSuite> sensors_;
   std::unique_ptr<FrameLink> link_;
+  std::unique_ptr<ImageNoise> noise_;
   std::unique_ptr<Renderer> renderer_;
   int occluder_mesh_ = -1;
   std::vector<int> target_meshes_;

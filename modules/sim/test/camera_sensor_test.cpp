@@ -1,0 +1,102 @@
+#include "skytrack/sim/camera_sensor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace skytrack::sim {
+namespace {
+
+TEST(ImageNoise, HasTheConfiguredSignalDependentSigma) {
+  ImageNoise noise(640, 360, 5);
+  ImageNoiseParams p;
+  p.read_sigma_dn = 2.0;
+  p.shot_gain_dn = 0.05;
+  for (int level : {20, 100, 200}) {
+    const cv::Mat flat(360, 640, CV_8UC4, cv::Scalar(level, level, level, 255));
+    cv::Mat out;
+    noise.apply(flat, 1.0, p, 11, out);
+    cv::Scalar mu, sd;
+    cv::meanStdDev(out.reshape(1), mu, sd);
+    const double expect = std::sqrt(p.read_sigma_dn * p.read_sigma_dn + p.shot_gain_dn * level);
+    EXPECT_NEAR(mu[0], level, 0.05) << level;
+    EXPECT_NEAR(sd[0], expect, 0.04 * expect) << level;
+  }
+}
+
+TEST(ImageNoise, ExposureGainAndSaturation) {
+  ImageNoise noise(64, 48, 5);
+  ImageNoiseParams off;
+  off.read_sigma_dn = 0.0;
+  off.shot_gain_dn = 0.0;
+  const cv::Mat img(48, 64, CV_8UC4, cv::Scalar(10, 100, 200, 255));  // RGBA
+  cv::Mat out;
+  noise.apply(img, 1.5, off, 0, out);
+  const cv::Vec3b px = out.at<cv::Vec3b>(5, 5);  // BGR
+  EXPECT_EQ(px[0], 255);  // 300 saturates
+  EXPECT_EQ(px[1], 150);
+  EXPECT_EQ(px[2], 15);
+}
+
+TEST(ImageNoise, FramesAreReproducibleAndDiffer) {
+  ImageNoise a(320, 240, 9), b(320, 240, 9);
+  const cv::Mat img(240, 320, CV_8UC4, cv::Scalar(90, 90, 90, 255));
+  cv::Mat a1, b1, a2;
+  a.apply(img, 1.0, ImageNoiseParams{}, 42, a1);
+  b.apply(img, 1.0, ImageNoiseParams{}, 42, b1);
+  a.apply(img, 1.0, ImageNoiseParams{}, 43, a2);
+  EXPECT_EQ(cv::norm(a1, b1, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a1, a2, cv::NORM_L1), 0.0);
+}
+
+TEST(MotionBlur, KernelIsNormalisedAndAlongTheMotion) {
+  EXPECT_EQ(motion_blur_kernel(Vec2(0.2, 0.1)).total(), 1u);
+  const cv::Mat k = motion_blur_kernel(Vec2(6.0, 0.0));
+  EXPECT_NEAR(cv::sum(k)[0], 1.0, 1e-6);
+  const int c = k.rows / 2;
+  double off_row = 0.0;
+  for (int y = 0; y < k.rows; ++y)
+    for (int x = 0; x < k.cols; ++x)
+      if (std::abs(y - c) > 1) off_row += k.at<float>(y, x);
+  EXPECT_LT(off_row, 1e-6);  // horizontal motion: a horizontal kernel
+}
+
+TEST(FrameLink, DropsInBurstsWithTheConfiguredRate) {
+  FrameFaultParams p;
+  p.drop_probability = 0.1;
+  p.drop_burst_mean_frames = 3.0;
+  FrameLink link(p, 3);
+  int dropped = 0, bursts = 0;
+  bool prev = false;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const bool d = link.drop_next();
+    dropped += d;
+    bursts += d && !prev;
+    prev = d;
+  }
+  // Stationary dropped share p L / (1 - p + p L); bursts of mean length L, and a new burst starts right
+  // after one ends with probability p, so observed runs of lost frames average L / (1 - p).
+  EXPECT_NEAR(static_cast<double>(dropped) / n, 0.3 / 1.2, 0.01);
+  EXPECT_NEAR(static_cast<double>(dropped) / bursts, 3.0 / 0.9, 0.1);
+}
+
+TEST(FrameLink, LatencyIsAddedToTheCaptureTimeAndMonotone) {
+  FrameFaultParams p;
+  p.latency_ms = 100.0;
+  p.latency_jitter_ms = 50.0;
+  FrameLink link(p, 3);
+  int64_t last = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const int64_t t = i * 33'333'333LL;
+    const int64_t d = link.delivery_ns(t);
+    EXPECT_GE(d - t, 100'000'000);
+    EXPECT_LE(d - t, 150'000'000);
+    EXPECT_GE(d, last);
+    last = d;
+  }
+}
+
+}  // namespace
+}  // namespace skytrack::sim
