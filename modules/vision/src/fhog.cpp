@@ -96,9 +96,12 @@ Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
   const int w = image.cols, h = image.rows;
   const int bins = 2 * orientations_;
   const int ncells = n.width * n.height;
-  hist_.assign(std::size_t(ncells) * bins, 0.0f);
+  // Votes go to a histogram padded by one cell before and two after each axis, so that pixels near
+  // the border vote without bounds checks; the padding is dropped (step 3: votes outside are lost).
+  const int pw = n.width + 3, ph = n.height + 3;
+  hist_.assign(std::size_t(pw) * ph * bins, 0.0f);
   energy_.assign(std::size_t(ncells), 0.0f);
-  grad_.resize(std::size_t(2 * w));  // gx then gy of the current row
+  grad_.resize(std::size_t(4 * w));  // gx, gy, magnitude and bin of the current row
 
   // Horizontal interpolation weights (step 3), the same for every row.
   col_cell_.resize(std::size_t(w));
@@ -107,42 +110,61 @@ Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
   float* wx1 = col_weight_.data();
   for (int x = 0; x < w; ++x) {
     const float xp = (x + 0.5f) / float(cell_) - 0.5f;
-    ix[x] = int(std::floor(xp));
-    wx1[x] = xp - float(ix[x]);
+    ix[x] = int(std::floor(xp)) + 1;  // padded column
+    wx1[x] = xp - std::floor(xp);
   }
 
   float* gx = grad_.data();
-  float* gy = grad_.data() + w;
+  float* gy = gx + w;
+  float* mag = gy + w;
+  float* best = mag + w;
+  bin_.resize(std::size_t(w));
+  int* bin = bin_.data();
+  const float* cs = cos_.data();
+  const float* sn = sin_.data();
   for (int y = 0; y < h; ++y) {
     switch (type) {
       case CV_8UC1: row_gradient<unsigned char, 1>(image, y, gx, gy); break;
       case CV_8UC3: row_gradient<unsigned char, 3>(image, y, gx, gy); break;
       default: row_gradient<float, 1>(image, y, gx, gy); break;
     }
-    const float yp = (y + 0.5f) / float(cell_) - 0.5f;
-    const int iy = int(std::floor(yp));
-    const float wy1 = yp - float(iy), wy0 = 1.0f - wy1;
-    const bool row0 = iy >= 0 && iy < n.height, row1 = iy + 1 >= 0 && iy + 1 < n.height;
-    float* h0 = row0 ? hist_.data() + std::size_t(iy) * n.width * bins : nullptr;
-    float* h1 = row1 ? hist_.data() + std::size_t(iy + 1) * n.width * bins : nullptr;
+    // Step 2, one orientation at a time over the whole row (branch-free, vectorisable): the same
+    // choice as fhog_orientation_bin, ties to the lower index.
     for (int x = 0; x < w; ++x) {
-      const float dx = gx[x], dy = gy[x];
-      const float m = std::sqrt(dx * dx + dy * dy);
-      if (m == 0.0f) continue;
-      const int b = best_bin(dx, dy, cos_.data(), sin_.data(), orientations_);
-      const int cx = ix[x];
-      const float ax1 = wx1[x], ax0 = 1.0f - ax1;
-      const bool col0 = cx >= 0 && cx < n.width, col1 = cx + 1 >= 0 && cx + 1 < n.width;
-      if (h0) {
-        if (col0) h0[cx * bins + b] += m * ax0 * wy0;
-        if (col1) h0[(cx + 1) * bins + b] += m * ax1 * wy0;
-      }
-      if (h1) {
-        if (col0) h1[cx * bins + b] += m * ax0 * wy1;
-        if (col1) h1[(cx + 1) * bins + b] += m * ax1 * wy1;
+      mag[x] = std::sqrt(gx[x] * gx[x] + gy[x] * gy[x]);
+      best[x] = 0.0f;
+      bin[x] = 0;
+    }
+    for (int o = 0; o < orientations_; ++o) {
+      const float c = cs[o], sv = sn[o];
+      for (int x = 0; x < w; ++x) {
+        const float d = c * gx[x] + sv * gy[x];
+        const float ad = std::abs(d);
+        const bool better = ad > best[x];
+        best[x] = better ? ad : best[x];
+        bin[x] = better ? (d > 0.0f ? o : o + orientations_) : bin[x];
       }
     }
+    // Step 3: bilinear votes into the padded histogram.
+    const float yp = (y + 0.5f) / float(cell_) - 0.5f;
+    const int iy = int(std::floor(yp)) + 1;
+    const float wy1 = yp - std::floor(yp), wy0 = 1.0f - wy1;
+    float* h0 = hist_.data() + std::size_t(iy) * pw * bins;
+    float* h1 = h0 + std::size_t(pw) * bins;
+    for (int x = 0; x < w; ++x) {
+      const float m = mag[x];
+      const int o0 = ix[x] * bins + bin[x], o1 = o0 + bins;
+      const float ax1 = wx1[x], ax0 = 1.0f - ax1;
+      h0[o0] += m * ax0 * wy0;
+      h0[o1] += m * ax1 * wy0;
+      h1[o0] += m * ax0 * wy1;
+      h1[o1] += m * ax1 * wy1;
+    }
   }
+  // Keep only the map's cells, in the compact layout the rest uses.
+  for (int cy = 0; cy < n.height; ++cy)
+    std::copy_n(hist_.data() + (std::size_t(cy + 1) * pw + 1) * bins, std::size_t(n.width) * bins,
+                hist_.data() + std::size_t(cy) * n.width * bins);
 
   // Step 4: cell energies over the contrast-insensitive histogram.
   for (int c = 0; c < ncells; ++c) {

@@ -69,7 +69,7 @@ KcfTracker::KcfTracker(KcfParams params, std::string name)
     : params_(params),
       name_(std::move(name)),
       fhog_(params.cell_size_px, params.hog_orientations),
-      scale_filter_(params.scale),
+      scale_filter_(params.scale, params.grey_hog),
       detector_(params.motion) {
   SKYTRACK_CHECK(validate(params_).ok(), "KcfTracker: invalid parameters (use KcfTracker::create to get the reason)");
 }
@@ -146,7 +146,7 @@ Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   model_alphaf_.release();
   train(frame, centre_px_, scale_, 1.0);
   if (params_.scale_adaptation) {
-    scale_filter_ = ScaleFilter(params_.scale);
+    scale_filter_ = ScaleFilter(params_.scale, params_.grey_hog);
     scale_filter_.init(frame, centre_px_, target0_px_);
   }
   detector_.reset();
@@ -169,7 +169,12 @@ Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
 
 void KcfTracker::extract(const cv::Mat& frame, cv::Point2d centre, double scale, cv::Mat& spectra) {
   sampler_.sample(frame, centre, cv::Size2d(window0_px_.width * scale, window0_px_.height * scale), template_px_, patch_);
-  (void)fhog_.compute(patch_, hog_);  // the template holds min_template_cells cells: cannot fail
+  const cv::Mat* hog_input = &patch_;
+  if (params_.grey_hog && patch_.channels() == 3) {
+    cv::cvtColor(patch_, grey_patch_, cv::COLOR_BGR2GRAY);
+    hog_input = &grey_patch_;
+  }
+  (void)fhog_.compute(*hog_input, hog_);  // the template holds min_template_cells cells: cannot fail
   const int H = fhog_.channels();
   spectra.create(channels_ * cells_.height, cells_.width, CV_32FC2);
   if (channels_ > H) colour_features(patch_);

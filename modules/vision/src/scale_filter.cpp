@@ -1,6 +1,8 @@
 // DSST scale filter (Danelljan et al. TPAMI 2017 sec. 3.2, BMVC 2014 eq. 3-5); see scale_filter.hpp.
 #include "skytrack/vision/scale_filter.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,7 +16,7 @@ namespace {
 constexpr double kBaseOversample = 1.5;
 }  // namespace
 
-ScaleFilter::ScaleFilter(ScaleFilterParams params) : params_(params), fhog_(params.cell_size_px, 9) {
+ScaleFilter::ScaleFilter(ScaleFilterParams params, bool grey_hog) : params_(params), grey_hog_(grey_hog), fhog_(params.cell_size_px, 9) {
   SKYTRACK_CHECK(params_.scale_count >= 3 && params_.scale_count % 2 == 1, "ScaleFilter: scale_count must be odd and >= 3");
   const int S = params_.scale_count, c = S / 2;
   factors_.resize(std::size_t(S));
@@ -36,13 +38,18 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
   const cv::Size base_px(std::max(1, int(std::lround(model_px_.width * largest * kBaseOversample))),
                          std::max(1, int(std::lround(model_px_.height * largest * kBaseOversample))));
   sampler_.sample(image, centre, cv::Size2d(target.width * largest, target.height * largest), base_px, base_);
+  const cv::Mat* base = &base_;
+  if (grey_hog_ && base_.channels() == 3) {
+    cv::cvtColor(base_, grey_base_, cv::COLOR_BGR2GRAY);
+    base = &grey_base_;
+  }
   const cv::Point2d base_centre(base_px.width / 2.0, base_px.height / 2.0);
   // Base pixels per target pixel, per axis.
   const double bx = base_px.width / (target.width * largest), by = base_px.height / (target.height * largest);
   int d = 0;
   for (int n = 0; n < S; ++n) {
     const double f = factors_[std::size_t(n)];
-    sampler_.sample(base_, base_centre, cv::Size2d(target.width * f * bx, target.height * f * by), model_px_, patch_);
+    sampler_.sample(*base, base_centre, cv::Size2d(target.width * f * bx, target.height * f * by), model_px_, patch_);
     (void)fhog_.compute(patch_, hog_);  // model_px_ holds at least one cell: cannot fail
     if (n == 0) {
       d = int(hog_.total());

@@ -62,9 +62,10 @@ class Fhog {
   int cell_;
   int orientations_;
   std::vector<float> cos_, sin_;
-  std::vector<float> hist_;   // cells x 2O, bilinear votes
+  std::vector<float> hist_;   // (padded) cells x 2O, bilinear votes
   std::vector<float> energy_; // cells
-  std::vector<float> grad_;   // gradient (x then y) of the current row
+  std::vector<float> grad_;   // gradient x, y, magnitude and best projection of the current row
+  std::vector<int> bin_;      // orientation bin of each pixel of the current row
   std::vector<int> col_cell_;     // per column: first cell it votes into
   std::vector<float> col_weight_; // per column: bilinear weight of the second cell
 };

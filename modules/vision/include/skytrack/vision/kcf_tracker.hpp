@@ -46,6 +46,7 @@ struct KcfParams {
   double kernel_sigma = 0.5;         // Gaussian kernel bandwidth, eq. 31; TPAMI 2015 sec. 7 (HOG)
   int cell_size_px = 4;              // fHOG cell side, template pixels; TPAMI 2015 sec. 7
   int hog_orientations = 9;          // fHOG orientations (31 channels); Felzenszwalb TPAMI 2010
+  bool grey_hog = true;              // fHOG of the grey image, as the KCF authors' code does (colour: max-gradient channel)
   bool colour_features = true;       // add per-cell Lab colour (grey frames: intensity) to fHOG; skytrack
   double colour_weight = 2.0;        // scale of the colour channels against fHOG's; skytrack, tuned
   double window_sigma_factor = 0.5;  // > 0: cosine window times a Gaussian of this x target size; 0: cosine only; tuned
@@ -78,7 +79,7 @@ struct KcfParams {
   double redetect_relative_factor = 0.5;  // ... and this x the running average peak before the loss; skytrack
   double redetect_colour_factor = 0.8;  // ... and its colour score (colour_model.hpp) this x the tracked average (0: off)
   double colour_model_rate = 0.02;   // learning rate of that colour model while tracking
-  double redetect_min_psr = 12.0;    // ... and its peak-to-sidelobe ratio this: chance matches on clutter have flat responses
+  double redetect_min_psr = 10.0;    // ... and its peak-to-sidelobe ratio this: chance matches on clutter have flat responses; tuned
   int max_candidates = 8;            // windows scored per frame while lost (blobs first, then the widening search)
   double min_blob_area_ratio = 0.02; // blobs smaller than this x target area are ignored
   double max_blob_area_ratio = 16.0; // blobs larger than this x target area are ignored
@@ -95,6 +96,7 @@ struct KcfParams {
     v.field("kernel_sigma", kernel_sigma, 0.01, 100.0);
     v.field("cell_size_px", cell_size_px, 1, 16);
     v.field("hog_orientations", hog_orientations, 2, 36);
+    v.field("grey_hog", grey_hog);
     v.field("colour_features", colour_features);
     v.field("colour_weight", colour_weight, 0.0, 100.0);
     v.field("window_sigma_factor", window_sigma_factor, 0.0, 100.0);
@@ -208,7 +210,7 @@ class KcfTracker final : public Tracker {
   // Buffers reused every frame.
   std::vector<cv::Mat> colour_planes_;
   cv::Mat colour_tmp_, lab_, labf_, lab_cells_;
-  cv::Mat patch_, hog_, windowed_, zf_, xf_, kf_, xyf_, xy_, k_, alphaf_, response_, best_response_, product_;
+  cv::Mat patch_, grey_patch_, hog_, windowed_, zf_, xf_, kf_, xyf_, xy_, k_, alphaf_, response_, best_response_, product_;
 };
 
 // Registers `kcf` (everything on) and `kcf-paper`, the ablation baseline: the paper's KCF (fHOG

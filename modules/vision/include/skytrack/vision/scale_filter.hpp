@@ -42,7 +42,8 @@ struct ScaleFilterParams {
 
 class ScaleFilter {
  public:
-  explicit ScaleFilter(ScaleFilterParams params = {});
+  // grey_hog: describe colour patches by the fHOG of their grey version (else the max-gradient channel).
+  explicit ScaleFilter(ScaleFilterParams params = {}, bool grey_hog = true);
 
   // Learns the scale model of a target of size target_px centred at centre_px. The model patch size
   // is fixed here from the target's aspect ratio.
@@ -60,6 +61,7 @@ class ScaleFilter {
   void learn(bool first);
 
   ScaleFilterParams params_;
+  bool grey_hog_ = true;
   Fhog fhog_;
   PatchSampler sampler_;
   std::vector<double> factors_;  // step^n, n = -(S-1)/2 .. (S-1)/2
@@ -68,7 +70,7 @@ class ScaleFilter {
   cv::Mat yf_;                   // 1 x S label spectrum
   cv::Mat num_;                  // d x S numerator spectrum (Y conj(X))
   cv::Mat den_;                  // 1 x S denominator spectrum (sum |X|^2)
-  cv::Mat base_, patch_, hog_, features_, spectra_, row_sum_, quotient_, response_, new_num_, new_den_;
+  cv::Mat base_, grey_base_, patch_, hog_, features_, spectra_, row_sum_, quotient_, response_, new_num_, new_den_;
 };
 
 }  // namespace skytrack::vision
