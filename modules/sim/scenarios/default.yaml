@@ -2,9 +2,9 @@
 # documents it; a default-constructed skytrack::sim::Scenario is the same, and sim_test checks that).
 #   A person walks random way-points (seed 000 VI-D) for 3 minutes. The drone, a seed 000 point mass
 #   (90 deg/s yaw rate, 6 m/s), starts 6 m behind at 5 m altitude (seed 000 VI-E) with the gimbal 40 deg
-#   down. After 60 s the walk passes through a closed 7 m passage at 1.3 m/s: a full occlusion of about
-#   5 s. 24 random trees and two buildings give partial occlusions; a cloud dims the sun from 100 s to
-#   124 s. Video 30 Hz, control 10 Hz (seed 000), 640x360 camera with noise, motion blur, auto exposure,
+#   down. The first way-point after 60 s leads the walk through a closed 7 m passage at 1.3 m/s (at
+#   about 90-110 s, by seed): a full occlusion of about 4.5 s. 24 random trees and two buildings give
+#   partial occlusions; a cloud dims the sun from 130 s to 154 s. Video 30 Hz, control 10 Hz (seed 000), 640x360 camera with noise, motion blur, auto exposure,
 #   1 % frame drops and 60-70 ms latency.
 # Units are in the key names; angles in degrees at this edge only. Lists (occluders, keyframes, passes,
 # scripted) replace the defaults when given.
@@ -49,16 +49,16 @@ world:
       - t_s: 0
         sun_scale: 1
         ambient_scale: 1
-      - t_s: 100
+      - t_s: 130
         sun_scale: 1
         ambient_scale: 1
-      - t_s: 106
+      - t_s: 136
         sun_scale: 0.35
         ambient_scale: 0.8
-      - t_s: 118
+      - t_s: 148
         sun_scale: 0.35
         ambient_scale: 0.8
-      - t_s: 124
+      - t_s: 154
         sun_scale: 1
         ambient_scale: 1
   occluders:

@@ -40,8 +40,9 @@ WorldParams Scenario::default_world() {
   tower.height_m = 9.0;
   tower.color_rgb = {0.72, 0.66, 0.58};
   w.occluders = {passage, hall, tower};
-  // A cloud: the sun dims to 35 % between 106 and 118 s.
-  w.lighting.keyframes = {{0.0, 1.0, 1.0}, {100.0, 1.0, 1.0}, {106.0, 0.35, 0.8}, {118.0, 0.35, 0.8}, {124.0, 1.0, 1.0}};
+  // A cloud: the sun dims to 35 % between 136 and 148 s (after the passage, which the walk reaches at
+  // about 90-110 s depending on the seed).
+  w.lighting.keyframes = {{0.0, 1.0, 1.0}, {130.0, 1.0, 1.0}, {136.0, 0.35, 0.8}, {148.0, 0.35, 0.8}, {154.0, 1.0, 1.0}};
   return w;
 }
 

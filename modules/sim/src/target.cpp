@@ -93,27 +93,48 @@ Result<TargetTrajectory> TargetTrajectory::create(const TargetParams& params, co
   double next_speed_change = rng.uniform(0.5, 1.5) * rp.speed_change_interval_s;
   Vec2 last_waypoint = start;
 
+  auto clear = [&](const Vec2& a, const Vec2& b) {
+    for (const Footprint& f : world.obstacles())
+      if (segment_hits_footprint(a, b, f, kObstacleMarginM)) return false;
+    return true;
+  };
+  auto inside_area = [&](const Vec2& c) { return (c - start).cwiseAbs().maxCoeff() <= rp.area_half_m; };
+  // Walks to `goal` around obstacles: straight when clear, else through one random detour point.
+  auto route_to = [&](const Vec2& goal) {
+    if (!clear(last_waypoint, goal)) {
+      for (int attempt = 0; attempt < 300; ++attempt) {
+        const Vec2 c = last_waypoint + rng.uniform(0.3, 1.0) * (goal - last_waypoint) +
+                       rng.uniform(-1.0, 1.0) * 15.0 * Vec2(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0));
+        if (inside_area(c) && clear(last_waypoint, c) && clear(c, goal)) {
+          legs.push_back({c, std::nullopt});
+          break;
+        }
+      }
+    }
+    legs.push_back({goal, std::nullopt});
+    last_waypoint = goal;
+  };
   auto plan_next = [&]() {
     if (next_pass < passes.size() && t >= passes[next_pass].t_s) {
+      // Lead-in 3 m before the entry so that the target walks straight through.
       const WaypointPass& ps = passes[next_pass++];
-      legs.push_back({Vec2(ps.from_n_m, ps.from_e_m), std::nullopt});
-      legs.push_back({Vec2(ps.to_n_m, ps.to_e_m), ps.speed_m_s});
-      last_waypoint = legs.back().to;
+      const Vec2 from(ps.from_n_m, ps.from_e_m), to(ps.to_n_m, ps.to_e_m);
+      const Vec2 dir = (to - from).normalized();
+      route_to(from - 3.0 * dir);
+      legs.push_back({from, ps.speed_m_s});
+      legs.push_back({to, ps.speed_m_s});
+      last_waypoint = to;
       return;
     }
     for (int attempt = 0; attempt < 300; ++attempt) {
       const double dist = rng.uniform(rp.leg_min_m, rp.leg_max_m), dir = rng.uniform(0.0, 2.0 * kPi);
       const Vec2 c = last_waypoint + dist * Vec2(std::cos(dir), std::sin(dir));
-      if ((c - start).cwiseAbs().maxCoeff() > rp.area_half_m) continue;
-      bool clear = true;
-      for (const Footprint& f : world.obstacles()) clear = clear && !segment_hits_footprint(last_waypoint, c, f, kObstacleMarginM);
-      if (!clear) continue;
+      if (!inside_area(c) || !clear(last_waypoint, c)) continue;
       legs.push_back({c, std::nullopt});
       last_waypoint = c;
       return;
     }
-    legs.push_back({start, std::nullopt});  // nothing found: walk back to the start
-    last_waypoint = start;
+    route_to(start);  // nothing found: walk back to the start
   };
 
   const auto n = static_cast<std::size_t>(std::ceil(duration_s / dt)) + 2;

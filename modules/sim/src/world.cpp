@@ -222,7 +222,7 @@ Result<World> World::create(const WorldParams& params, uint64_t seed, const std:
       s.yaw_rad = yaw;
       w.solids_.push_back(s);
       w.mesh_.append(make_box(s.half_size.cast<float>() * 2.0f, col), placement(s.center.x(), s.center.y(), s.center.z(), yaw));
-      if (!o.walkable && o.base_m < 2.0) w.obstacles_.push_back({Vec2(o.n_m, o.e_m), s.half_size.head<2>(), yaw, 0.0});
+      if (o.base_m < 2.0) w.obstacles_.push_back({Vec2(o.n_m, o.e_m), s.half_size.head<2>(), yaw, 0.0, o.walkable});
     } else if (o.shape == "cylinder") {
       Solid s;
       s.kind = Solid::Kind::kCylinder;
@@ -232,7 +232,7 @@ Result<World> World::create(const WorldParams& params, uint64_t seed, const std:
       w.solids_.push_back(s);
       w.mesh_.append(make_cylinder(static_cast<float>(o.radius_m), static_cast<float>(o.height_m), 16, col),
                      placement(o.n_m, o.e_m, -o.base_m, 0.0));
-      if (!o.walkable && o.base_m < 2.0) w.obstacles_.push_back({Vec2(o.n_m, o.e_m), Vec2::Zero(), 0.0, o.radius_m});
+      if (o.base_m < 2.0) w.obstacles_.push_back({Vec2(o.n_m, o.e_m), Vec2::Zero(), 0.0, o.radius_m, o.walkable});
     } else {  // tree: trunk up to the crown centre, spherical crown at the top
       const double crown_r = std::min(o.radius_m, 0.45 * o.height_m);
       const double trunk_r = 0.08 + 0.02 * o.height_m;
@@ -251,7 +251,7 @@ Result<World> World::create(const WorldParams& params, uint64_t seed, const std:
       w.mesh_.append(make_cylinder(static_cast<float>(trunk_r), static_cast<float>(trunk.height), 8, Vec3f(0.30f, 0.22f, 0.14f)),
                      placement(o.n_m, o.e_m, -o.base_m, 0.0));
       w.mesh_.append(make_sphere(static_cast<float>(crown_r), 16, 10, col), placement(o.n_m, o.e_m, crown_z, 0.0));
-      if (!o.walkable) w.obstacles_.push_back({Vec2(o.n_m, o.e_m), Vec2::Zero(), 0.0, trunk_r});
+      w.obstacles_.push_back({Vec2(o.n_m, o.e_m), Vec2::Zero(), 0.0, trunk_r, o.walkable});
     }
   }
   return w;

@@ -75,8 +75,9 @@ TEST(Scenario, DefaultScenarioHasAFullOcclusionOfAtLeastThreeSeconds) {
   int hidden_views = 0, inside_samples = 0;
   for (double t = 0.0; t <= sc.duration_s; t += 0.05) {
     const TargetState s = (*sim)->target_at(Timestamp::from_seconds(t));
-    const bool inside = std::abs(s.p_world_m.x() - passage.n_m) < 0.5 * passage.length_m - 0.4 &&
-                        std::abs(s.p_world_m.y() - passage.e_m) < 0.5 * passage.width_m - 0.4;
+    // 0.6 m: the reach of a swinging leg or arm beyond the body centre.
+    const bool inside = std::abs(s.p_world_m.x() - passage.n_m) < 0.5 * passage.length_m - 0.6 &&
+                        std::abs(s.p_world_m.y() - passage.e_m) < 0.5 * passage.width_m - 0.6;
     run = inside ? run + 0.05 : 0.0;
     longest = std::max(longest, run);
     if (inside) {
@@ -95,6 +96,7 @@ TEST(Scenario, DefaultScenarioHasAFullOcclusionOfAtLeastThreeSeconds) {
     }
   }
   EXPECT_GE(longest, 3.0);
+  RecordProperty("longest_full_occlusion_s", std::to_string(longest));
   EXPECT_EQ(hidden_views, inside_samples);
 }
 

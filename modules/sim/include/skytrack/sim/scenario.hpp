@@ -2,10 +2,12 @@
 // Scenarios: everything a simulation run needs, loaded from YAML through the one validating loader
 // (core/params.hpp). A default-constructed Scenario is the documented default scenario of issue 3:
 //   a person walks random way-points (seed 000 VI-D) for 3 minutes; the drone (a seed 000 point mass)
-//   starts 6 m behind at 5 m altitude (seed 000 VI-E) with the gimbal 40 deg down; after 60 s the walk
-//   goes through a 7 m covered passage, a full occlusion of about 5 s (at least 3 s: the walk speed
-//   there is 1.3 m/s and the person is wholly inside for 6.3 m); 24 random trees and two buildings give
-//   partial occlusions; a cloud dims the sun between 100 and 124 s; video 30 Hz, control 10 Hz (seed 000).
+//   starts 6 m behind at 5 m altitude (seed 000 VI-E) with the gimbal 40 deg down; the first way-point
+//   after 60 s leads the walk through a closed 7 m passage (at about 90-110 s, by seed), a full occlusion
+//   of about 4.5 s (at least 3 s: the walk speed there is 1.3 m/s and the person, swinging legs
+//   included, is wholly inside for about 5.8 m); random legs never enter the passage, so it is the only full occlusion by it; 24 random trees
+//   and two buildings give partial occlusions; a cloud dims the sun between 130 and 154 s; video 30 Hz,
+//   control 10 Hz (seed 000).
 // modules/sim/scenarios/default.yaml writes the same scenario out in full.
 //
 // Lists of structures (world.occluders, world.lighting.keyframes, target.random_waypoints.passes,

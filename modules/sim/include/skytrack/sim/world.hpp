@@ -146,12 +146,14 @@ struct Solid {
   double height = 0.0;             // cylinder
 };
 
-// Footprint a walking target must avoid (inflated when tested).
+// Footprint a walking target must avoid (inflated when tested). A walkable one (a covered passage) is
+// entered only by a forced pass (target.random_waypoints.passes), never by a random leg.
 struct Footprint {
   Vec2 center = Vec2::Zero();
   Vec2 half_size = Vec2::Zero();  // box half extents (0 for a circle)
   double yaw_rad = 0.0;
   double radius = 0.0;            // circle radius (0 for a box)
+  bool walkable = false;
 };
 
 class World {
