@@ -23,4 +23,4 @@ skytrack_add_test(NAME kcf_test
     test/patch_test.cpp
     test/colour_model_test.cpp
     test/kcf_tracker_test.cpp
-  DEPS skytrack::vision opencv_imgproc)
+  DEPS skytrack::vision opencv_imgproc opencv_imgcodecs)

@@ -14,33 +14,29 @@ constexpr float kTextureWeight = 0.2357f; // 1/sqrt(18), TPAMI 2010 sec. 6.3
 constexpr float kNormEps = 1e-4f;
 
 struct Directions {
-  std::vector<float> c, s;
+  std::vector<float> c, s;  // bin boundaries (k + 0.5) pi / O, k = 0..O-1
 };
 
 Directions make_directions(int orientations) {
   Directions d;
   for (int o = 0; o < orientations; ++o) {
-    const double a = o * M_PI / orientations;
+    const double a = (o + 0.5) * M_PI / orientations;
     d.c.push_back(float(std::cos(a)));
     d.s.push_back(float(std::sin(a)));
   }
   return d;
 }
 
-inline int best_bin(float dx, float dy, const float* c, const float* s, int orientations) {
-  float best = 0.0f;
-  int bin = 0;
-  for (int o = 0; o < orientations; ++o) {
-    const float dot = c[o] * dx + s[o] * dy;
-    if (dot > best) {
-      best = dot;
-      bin = o;
-    } else if (-dot > best) {
-      best = -dot;
-      bin = o + orientations;
-    }
-  }
-  return bin;
+// Contrast-sensitive bin by counting the bin boundaries the gradient's angle has passed: fold the
+// gradient into the upper half plane (remembering the flip: + O bins), then angle > boundary k
+// <=> cross(boundary direction k, gradient) > 0. Branch-free, so the compiler vectorises it.
+inline int boundary_bin(float dx, float dy, const float* bc, const float* bs, int orientations) {
+  const bool flip = dy < 0.0f || (dy == 0.0f && dx < 0.0f);
+  const float fx = flip ? -dx : dx, fy = flip ? -dy : dy;
+  int passed = 0;
+  for (int k = 0; k < orientations; ++k) passed += (bc[k] * fy - bs[k] * fx) > 0.0f;
+  const int b = passed + (flip ? orientations : 0);
+  return b >= 2 * orientations ? b - 2 * orientations : b;
 }
 
 // Gradient of row y with the strongest channel per pixel; T is uchar or float, C the channel count.
@@ -74,8 +70,9 @@ void row_gradient(const cv::Mat& img, int y, float* gx, float* gy) {
 
 int fhog_orientation_bin(float dx, float dy, int orientations) {
   SKYTRACK_CHECK(orientations > 0, "fhog_orientation_bin: orientations must be positive");
+  if (dx == 0.0f && dy == 0.0f) return 0;
   const Directions d = make_directions(orientations);
-  return best_bin(dx, dy, d.c.data(), d.s.data(), orientations);
+  return boundary_bin(dx, dy, d.c.data(), d.s.data(), orientations);
 }
 
 Fhog::Fhog(int cell_size_px, int orientations) : cell_(cell_size_px), orientations_(orientations) {
@@ -101,7 +98,7 @@ Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
   const int pw = n.width + 3, ph = n.height + 3;
   hist_.assign(std::size_t(pw) * ph * bins, 0.0f);
   energy_.assign(std::size_t(ncells), 0.0f);
-  grad_.resize(std::size_t(4 * w));  // gx, gy, magnitude and bin of the current row
+  grad_.resize(std::size_t(3 * w));  // gx, gy and magnitude of the current row
 
   // Horizontal interpolation weights (step 3), the same for every row.
   col_cell_.resize(std::size_t(w));
@@ -117,7 +114,6 @@ Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
   float* gx = grad_.data();
   float* gy = gx + w;
   float* mag = gy + w;
-  float* best = mag + w;
   bin_.resize(std::size_t(w));
   int* bin = bin_.data();
   const float* cs = cos_.data();
@@ -128,22 +124,11 @@ Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
       case CV_8UC3: row_gradient<unsigned char, 3>(image, y, gx, gy); break;
       default: row_gradient<float, 1>(image, y, gx, gy); break;
     }
-    // Step 2, one orientation at a time over the whole row (branch-free, vectorisable): the same
-    // choice as fhog_orientation_bin, ties to the lower index.
+    // Step 2 (fhog_orientation_bin, inlined and vectorisable).
     for (int x = 0; x < w; ++x) {
-      mag[x] = std::sqrt(gx[x] * gx[x] + gy[x] * gy[x]);
-      best[x] = 0.0f;
-      bin[x] = 0;
-    }
-    for (int o = 0; o < orientations_; ++o) {
-      const float c = cs[o], sv = sn[o];
-      for (int x = 0; x < w; ++x) {
-        const float d = c * gx[x] + sv * gy[x];
-        const float ad = std::abs(d);
-        const bool better = ad > best[x];
-        best[x] = better ? ad : best[x];
-        bin[x] = better ? (d > 0.0f ? o : o + orientations_) : bin[x];
-      }
+      const float dx = gx[x], dy = gy[x];
+      mag[x] = std::sqrt(dx * dx + dy * dy);
+      bin[x] = boundary_bin(dx, dy, cs, sn, orientations_);
     }
     // Step 3: bilinear votes into the padded histogram.
     const float yp = (y + 0.5f) / float(cell_) - 0.5f;

@@ -452,7 +452,7 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
       const double rate = params_.interp_factor * (uncertain ? params_.uncertain_learning_factor : 1.0);
       if (params_.scale_adaptation && !uncertain) {
         const double f = scale_filter_.estimate(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_));
-        scale_ = std::clamp(scale_ * f, min_scale_, max_scale_);
+        scale_ = std::clamp(scale_ * std::pow(f, params_.scale_damping), min_scale_, max_scale_);
       }
       if (rate > 0.0) {
         train(frame, centre_px_, scale_, rate);

@@ -1,9 +1,14 @@
 #include "skytrack/vision/kcf_tracker.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "skytrack/core/params.hpp"
 #include "skytrack/core/random.hpp"
@@ -155,6 +160,27 @@ TEST(KcfTracker, FullOcclusionIsLostAndTheBoxDoesNotDrift) {
   EXPECT_EQ(*lost_box, last_tracked) << "while lost, the box is the last one seen";
 }
 
+TEST(KcfTracker, PaperThresholdAloneDetectsAFullOcclusion) {
+  // Seed 000's criterion on its own (no relative test): a flat occluder drives the peak under 0.17.
+  const cv::Mat background = texture({400, 300}, 45, 2.0, 15.0);
+  const cv::Mat object = texture({36, 30}, 46, 1.2, 60.0);
+  auto frame = [&](bool occluded) {
+    cv::Mat f = background.clone();
+    object.copyTo(f(cv::Rect(150, 120, object.cols, object.rows)));
+    if (occluded) f(cv::Rect(110, 80, 120, 110)).setTo(cv::Scalar(128));
+    return f;
+  };
+  KcfParams p;
+  p.relative_loss_factor = 0.0;
+  KcfTracker kcf(p);
+  ASSERT_TRUE(kcf.init(frame(false), cv::Rect2d(150, 120, 36, 30)).ok());
+  for (int k = 0; k < 5; ++k) ASSERT_EQ(kcf.update(frame(false))->status, TrackStatus::kTracking);
+  auto r = kcf.update(frame(true));
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->status, TrackStatus::kLost);
+  EXPECT_LT(r->confidence, 0.17);
+}
+
 TEST(KcfTracker, RedetectsReappearanceElsewhereWithCameraMotion) {
   // The camera pans (the background moves 3 px right and 1.5 px up per frame) while the target
   // crosses the frame to the right, leaves it, stays out of view for 10 frames and comes back in at
@@ -278,6 +304,53 @@ TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("no_such_key"), std::string::npos);
   EXPECT_FALSE(registry.create("kcf", YAML::Load("{loss_threshold: 0.5}")).ok());  // above uncertain_threshold
+}
+
+// The real-data check: UAV123@10fps person9 leaves the view for 12 frames (ground truth NaN)
+// and comes back elsewhere; the tracker must report lost meanwhile and be back on it (IoU > 0.3)
+// within 10 frames of its return.
+TEST(KcfTracker, Person9ReportsLostWhileAbsentAndRecoversWithinTenFrames) {
+  const std::string dir = std::string(SKYTRACK_SOURCE_DIR) + "/../shared/datasets/uav123_10fps/person9";
+  if (!std::filesystem::exists(dir + "/groundtruth_rect.txt")) GTEST_SKIP() << "dataset not found at " << dir;
+  std::vector<cv::Rect2d> gt;
+  {
+    std::ifstream f(dir + "/groundtruth_rect.txt");
+    std::string line;
+    while (std::getline(f, line)) {
+      double v[4] = {NAN, NAN, NAN, NAN};
+      std::replace(line.begin(), line.end(), ',', ' ');
+      std::istringstream is(line);
+      for (double& x : v) {
+        std::string t;
+        is >> t;
+        x = (t == "NaN" || t.empty()) ? NAN : std::stod(t);
+      }
+      gt.emplace_back(v[0], v[1], v[2], v[3]);
+    }
+  }
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/img")) files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 60u);
+  KcfTracker kcf;
+  ASSERT_TRUE(kcf.init(cv::imread(files[0]), gt[0]).ok());
+  int first_absent = -1, last_absent = -1, back_at = -1;
+  for (int i = 0; i < 60; ++i)
+    if (std::isnan(gt[std::size_t(i)].x)) {
+      if (first_absent < 0) first_absent = i;
+      last_absent = i;
+    }
+  ASSERT_EQ(last_absent - first_absent + 1, 12);
+  for (int i = 1; i < last_absent + 12; ++i) {
+    auto r = kcf.update(cv::imread(files[std::size_t(i)]));
+    ASSERT_TRUE(r.ok());
+    if (i >= first_absent && i <= last_absent) {
+      EXPECT_EQ(r->status, TrackStatus::kLost) << "frame " << i << ": the target is out of view";
+    }
+    if (i > last_absent && back_at < 0 && r->status != TrackStatus::kLost && iou(r->box_px, gt[std::size_t(i)]) > 0.3) back_at = i;
+  }
+  ASSERT_GE(back_at, 0) << "not back on the target within 10 frames of its return";
+  EXPECT_LE(back_at - (last_absent + 1), 10);
 }
 
 }  // namespace

@@ -13,7 +13,8 @@
 //   1. Gradient by centred differences [-1 0 1] (borders replicated); for colour images the channel
 //      with the largest gradient magnitude at each pixel is used (TPAMI 2010 sec. 6.1).
 //   2. Contrast-sensitive orientation bin b in 0..2O-1 of the gradient: the direction k*pi/O nearest
-//      to its angle (fhog_orientation_bin; ties go to the lower direction index, then the positive sign).
+//      to its angle (fhog_orientation_bin; an angle on a bin boundary, to float precision, goes to
+//      the lower bin).
 //   3. Each pixel adds its gradient magnitude to bin b of the four cells around it, weighted bilinearly
 //      by its distance to the cell centres (cell (i, j) centred at ((j + 0.5) s, (i + 0.5) s)). The map
 //      has floor(H / s) x floor(W / s) cells; votes outside it are dropped.
@@ -37,6 +38,7 @@ namespace skytrack::vision {
 
 // Contrast-sensitive orientation bin of a gradient (0..2*orientations-1); bin k is centred on the
 // angle k*pi/orientations, measured from +x towards +y (image y down). Zero gradients give bin 0.
+// Zero-magnitude pixels vote nothing, so their bin does not matter to the features.
 int fhog_orientation_bin(float dx, float dy, int orientations = 9);
 
 class Fhog {
@@ -64,7 +66,7 @@ class Fhog {
   std::vector<float> cos_, sin_;
   std::vector<float> hist_;   // (padded) cells x 2O, bilinear votes
   std::vector<float> energy_; // cells
-  std::vector<float> grad_;   // gradient x, y, magnitude and best projection of the current row
+  std::vector<float> grad_;   // gradient x, y and magnitude of the current row
   std::vector<int> bin_;      // orientation bin of each pixel of the current row
   std::vector<int> col_cell_;     // per column: first cell it votes into
   std::vector<float> col_weight_; // per column: bilinear weight of the second cell

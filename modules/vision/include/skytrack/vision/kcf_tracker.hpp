@@ -61,6 +61,7 @@ struct KcfParams {
 
   // Scale: DSST 1-D scale filter (Danelljan et al. TPAMI 2017).
   bool scale_adaptation = true;      // estimate the target's scale every frame; skytrack (the paper has none)
+  double scale_damping = 1.0;        // each frame applies the estimated scale change to this power (1: DSST as is)
   double min_target_side_px = 4.0;   // the scale never shrinks the target's shorter side below this, image px
   ScaleFilterParams scale;           // DSST parameters (section "scale")
 
@@ -107,6 +108,7 @@ struct KcfParams {
     v.field("local_search", local_search);
     v.field("local_search_step_factor", local_search_step_factor, 0.05, 10.0);
     v.field("scale_adaptation", scale_adaptation);
+    v.field("scale_damping", scale_damping, 0.0, 1.0);
     v.field("min_target_side_px", min_target_side_px, 1.0, 1000.0);
     v.section("scale", scale);
     v.field("loss_threshold", loss_threshold, 0.0, 1.0);
