@@ -1,4 +1,5 @@
-// Per-frame cost of the simulator on the default scenario (640x360, one llvmpipe thread):
+// Per-frame cost of the simulator on the default scenario (640x360, llvmpipe on the calling thread,
+// OpenCV single-threaded):
 //   build-*/modules/sim/sim_bench --benchmark_filter=.
 // BM_DefaultScenario runs the scenario for `range(0)` simulated seconds with the drone hovering and
 // reports per rendered frame the wall time in render + effects, the wall time of the whole step and the
@@ -6,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <ctime>
+#include <opencv2/core.hpp>
 
 #include "skytrack/sim/simulator.hpp"
 
@@ -77,4 +79,10 @@ BENCHMARK(BM_DefaultScenarioNoRender)->Arg(180)->Unit(benchmark::kMillisecond)->
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);  // single-core figures: OpenCV's own pool would spread the image effects
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -23,10 +23,10 @@ world:
     image_center_n_m: 0
     image_center_e_m: 0
     procedural_size_px: 2048
-    procedural_size_m: 204.8
+    procedural_size_m: 51.2
     detail_size_px: 256
     detail_tile_m: 2
-    detail_strength: 1
+    detail_strength: 0
     extent_m: 500
   random_trees:
     count: 24

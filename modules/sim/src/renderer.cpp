@@ -61,6 +61,21 @@ void main() {
 }
 )";
 
+// Without a detail texture: one texture fetch per pixel (each fetch costs llvmpipe about 1 ms per
+// 640x360 frame on one core).
+const char* kGroundPlainFs = R"(#version 330 core
+in vec2 v_uv_macro;
+in vec2 v_uv_detail;
+uniform sampler2D u_macro_tex;
+uniform float u_light;
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out vec2 o_id;
+void main() {
+  o_color = vec4(texture(u_macro_tex, v_uv_macro).rgb * u_light, 1.0);
+  o_id = vec2(0.0);
+}
+)";
+
 const char* kGroundFs = R"(#version 330 core
 in vec2 v_uv_macro;
 in vec2 v_uv_detail;
@@ -191,14 +206,17 @@ struct Renderer::Impl {
   EGLContext context = EGL_NO_CONTEXT;
   EGLSurface surface = EGL_NO_SURFACE;
   GLuint fbo = 0, rb_color = 0, rb_id = 0, rb_depth = 0;
-  GLuint object_prog = 0, ground_prog = 0;
+  GLuint object_prog = 0, ground_prog = 0, ground_plain_prog = 0;
   GLint u_clip_from_object = -1, u_world_rot = -1, u_sun_dir = -1, u_sun = -1, u_ambient = -1, u_unlit = -1, u_id = -1;
-  GLint g_clip = -1, g_macro = -1, g_detail_inv = -1, g_light = -1, g_macro_tex = -1, g_detail_tex = -1;
+  struct GroundUniforms {
+    GLint clip = -1, macro = -1, detail_inv = -1, light = -1, macro_tex = -1, detail_tex = -1;
+  } g_detail, g_plain;
   std::vector<GpuMesh> meshes;
   GpuMesh ground;
   GLuint macro_tex = 0, detail_tex = 0;
   GroundTexture ground_spec;
   bool has_ground = false;
+  bool has_detail = false;
   std::vector<uint8_t> id_buffer;
 
   bool make_current() const {
@@ -227,6 +245,7 @@ Renderer::~Renderer() {
     glDeleteRenderbuffers(3, rbs);
     glDeleteProgram(impl_->object_prog);
     glDeleteProgram(impl_->ground_prog);
+    glDeleteProgram(impl_->ground_plain_prog);
   }
   eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (impl_->surface != EGL_NO_SURFACE) eglDestroySurface(impl_->display, impl_->surface);
@@ -267,9 +286,12 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, 
   if (!op) return op.error();
   auto gp = compile_program(kGroundVs, kGroundFs, "ground");
   if (!gp) return gp.error();
+  auto gpp = compile_program(kGroundVs, kGroundPlainFs, "ground_plain");
+  if (!gpp) return gpp.error();
   Impl& I = *impl;
   I.object_prog = *op;
   I.ground_prog = *gp;
+  I.ground_plain_prog = *gpp;
   I.u_clip_from_object = glGetUniformLocation(I.object_prog, "u_clip_from_object");
   I.u_world_rot = glGetUniformLocation(I.object_prog, "u_world_rot");
   I.u_sun_dir = glGetUniformLocation(I.object_prog, "u_sun_dir");
@@ -277,12 +299,14 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, 
   I.u_ambient = glGetUniformLocation(I.object_prog, "u_ambient");
   I.u_unlit = glGetUniformLocation(I.object_prog, "u_unlit");
   I.u_id = glGetUniformLocation(I.object_prog, "u_id");
-  I.g_clip = glGetUniformLocation(I.ground_prog, "u_clip_from_world");
-  I.g_macro = glGetUniformLocation(I.ground_prog, "u_macro");
-  I.g_detail_inv = glGetUniformLocation(I.ground_prog, "u_detail_inv_tile");
-  I.g_light = glGetUniformLocation(I.ground_prog, "u_light");
-  I.g_macro_tex = glGetUniformLocation(I.ground_prog, "u_macro_tex");
-  I.g_detail_tex = glGetUniformLocation(I.ground_prog, "u_detail_tex");
+  for (auto [prog, u] : {std::pair{I.ground_prog, &I.g_detail}, std::pair{I.ground_plain_prog, &I.g_plain}}) {
+    u->clip = glGetUniformLocation(prog, "u_clip_from_world");
+    u->macro = glGetUniformLocation(prog, "u_macro");
+    u->detail_inv = glGetUniformLocation(prog, "u_detail_inv_tile");
+    u->light = glGetUniformLocation(prog, "u_light");
+    u->macro_tex = glGetUniformLocation(prog, "u_macro_tex");
+    u->detail_tex = glGetUniformLocation(prog, "u_detail_tex");
+  }
 
   glGenFramebuffers(1, &I.fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
@@ -356,8 +380,9 @@ Status Renderer::set_ground(const GroundTexture& ground) {
   if (I.macro_tex) glDeleteTextures(1, &I.macro_tex);
   if (I.detail_tex) glDeleteTextures(1, &I.detail_tex);
   I.macro_tex = upload_texture(ground.macro_bgr, ground.mirror ? GL_MIRRORED_REPEAT : GL_REPEAT, false);
-  const cv::Mat detail = ground.detail_bgr.empty() ? cv::Mat(1, 1, CV_8UC3, cv::Scalar(128, 128, 128)) : ground.detail_bgr;
-  I.detail_tex = upload_texture(detail, GL_REPEAT, true);
+  I.detail_tex = 0;
+  I.has_detail = !ground.detail_bgr.empty();
+  if (I.has_detail) I.detail_tex = upload_texture(ground.detail_bgr, GL_REPEAT, true);
   if (!I.ground.vao) {
     glGenVertexArrays(1, &I.ground.vao);
     glGenBuffers(1, &I.ground.vbo);
@@ -426,20 +451,23 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
 
   if (I.has_ground) {
     const GroundTexture& gs = I.ground_spec;
-    glUseProgram(I.ground_prog);
+    const Impl::GroundUniforms& u = I.has_detail ? I.g_detail : I.g_plain;
+    glUseProgram(I.has_detail ? I.ground_prog : I.ground_plain_prog);
     const Eigen::Matrix4f cw = clip_from_world.cast<float>();
-    glUniformMatrix4fv(I.g_clip, 1, GL_FALSE, cw.data());
-    glUniform4f(I.g_macro, static_cast<float>(gs.north_max_m), static_cast<float>(gs.east_min_m),
+    glUniformMatrix4fv(u.clip, 1, GL_FALSE, cw.data());
+    glUniform4f(u.macro, static_cast<float>(gs.north_max_m), static_cast<float>(gs.east_min_m),
                 static_cast<float>(1.0 / gs.size_n_m), static_cast<float>(1.0 / gs.size_e_m));
-    glUniform1f(I.g_detail_inv, static_cast<float>(1.0 / gs.detail_tile_m));
+    glUniform1f(u.detail_inv, static_cast<float>(1.0 / gs.detail_tile_m));
     const double up_dot_sun = std::max(0.0, -light.sun_dir_world.normalized().z());
-    glUniform1f(I.g_light, static_cast<float>(light.ambient + light.sun * up_dot_sun));
+    glUniform1f(u.light, static_cast<float>(light.ambient + light.sun * up_dot_sun));
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, I.macro_tex);
-    glUniform1i(I.g_macro_tex, 0);
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, I.detail_tex);
-    glUniform1i(I.g_detail_tex, 1);
+    glUniform1i(u.macro_tex, 0);
+    if (I.has_detail) {
+      glActiveTexture(GL_TEXTURE1);
+      glBindTexture(GL_TEXTURE_2D, I.detail_tex);
+      glUniform1i(u.detail_tex, 1);
+    }
     glBindVertexArray(I.ground.vao);
     glDrawElements(GL_TRIANGLES, I.ground.count, GL_UNSIGNED_INT, nullptr);
   }

@@ -113,23 +113,27 @@ cv::Mat fbm(int size, int base_cells, int octaves, Rng& rng) {
 
 cv::Mat make_procedural_ground(int size_px, double size_m, uint64_t seed) {
   Rng rng(seed, "world_ground");
-  const cv::Mat tone = fbm(size_px, 4, 6, rng);   // grass tone
-  const cv::Mat soil = fbm(size_px, 3, 5, rng);   // soil patches
-  const cv::Mat grain = fbm(size_px, 64, 3, rng); // texel-scale variation
+  // Feature sizes in metres, whatever the resolution.
+  auto cells = [&](double feature_m) { return std::max(2, static_cast<int>(std::lround(size_m / feature_m))); };
+  const cv::Mat tone = fbm(size_px, cells(12.0), 6, rng);   // grass tone, 12 m and finer
+  const cv::Mat soil = fbm(size_px, cells(16.0), 5, rng);   // soil patches
+  const cv::Mat grain = fbm(size_px, cells(0.8), 3, rng);   // tufts, 0.8 m and finer
+  const cv::Mat blades = fbm(size_px, std::min(size_px, cells(0.1)), 1, rng);  // grass blades, 10 cm
   cv::Mat img(size_px, size_px, CV_32FC3);
-  const cv::Vec3f grass_a(0.10f, 0.33f, 0.20f), grass_b(0.16f, 0.45f, 0.34f), dirt(0.22f, 0.33f, 0.44f);  // BGR
+  const cv::Vec3f grass_a(0.13f, 0.42f, 0.27f), grass_b(0.22f, 0.58f, 0.45f), dirt(0.30f, 0.44f, 0.56f);  // BGR
   for (int y = 0; y < size_px; ++y) {
     for (int x = 0; x < size_px; ++x) {
       const float t = std::clamp((tone.at<float>(y, x) - 0.3f) * 2.5f, 0.0f, 1.0f);
       cv::Vec3f c = grass_a * (1.0f - t) + grass_b * t;
       const float s = std::clamp((soil.at<float>(y, x) - 0.58f) * 8.0f, 0.0f, 1.0f);
       c = c * (1.0f - s) + dirt * s;
-      img.at<cv::Vec3f>(y, x) = c * (0.8f + 0.4f * grain.at<float>(y, x));
+      const float texel = static_cast<float>(rng.uniform(-0.18, 0.18));  // per-texel speckle (blades, pebbles)
+      img.at<cv::Vec3f>(y, x) = c * (0.45f + 0.45f * grain.at<float>(y, x) + 0.6f * blades.at<float>(y, x) + texel);
     }
   }
   // Gravel paths: random polylines, drawn with wrap-around so the tile stays seamless.
   const double px_per_m = size_px / size_m;
-  const int n_paths = rng.uniform_int(3, 5);
+  const int n_paths = std::max(1, static_cast<int>(std::lround(rng.uniform(0.5, 1.5) * size_m * size_m / 1500.0)));
   for (int k = 0; k < n_paths; ++k) {
     std::vector<cv::Point> pts;
     cv::Point2d p(rng.uniform(0, size_px), rng.uniform(0, size_px));
@@ -137,7 +141,7 @@ cv::Mat make_procedural_ground(int size_px, double size_m, uint64_t seed) {
     for (int i = 0; i < 14; ++i) {
       pts.emplace_back(static_cast<int>(p.x), static_cast<int>(p.y));
       heading += rng.normal(0.0, 0.35);
-      const double step = 12.0 * px_per_m;
+      const double step = std::min(12.0, size_m / 10.0) * px_per_m;
       p += cv::Point2d(std::cos(heading) * step, std::sin(heading) * step);
     }
     const int width = std::max(1, static_cast<int>(rng.uniform(1.2, 2.4) * px_per_m));
@@ -150,12 +154,12 @@ cv::Mat make_procedural_ground(int size_px, double size_m, uint64_t seed) {
       }
   }
   // Scattered stones and flowers.
-  const int dots = static_cast<int>(size_px * size_px / 1500);
+  const int dots = static_cast<int>(size_m * size_m / 2.0);  // one per 2 m^2, 2.5-6 cm across
   for (int i = 0; i < dots; ++i) {
     const cv::Point c(rng.uniform_int(0, size_px - 1), rng.uniform_int(0, size_px - 1));
     const double r = rng.uniform();
     const cv::Scalar col = r < 0.5 ? cv::Scalar(0.55, 0.58, 0.60) : r < 0.75 ? cv::Scalar(0.20, 0.75, 0.85) : cv::Scalar(0.80, 0.80, 0.85);
-    cv::circle(img, c, rng.uniform_int(1, 2), col, -1, cv::LINE_AA);
+    cv::circle(img, c, std::max(1, static_cast<int>(std::lround(rng.uniform(0.0125, 0.03) * px_per_m))), col, -1, cv::LINE_AA);
   }
   cv::Mat out;
   img.convertTo(out, CV_8UC3, 255.0);

@@ -24,10 +24,11 @@ struct GroundParams {
   double image_center_n_m = 0.0;       // world position of the image centre
   double image_center_e_m = 0.0;
   int procedural_size_px = 2048;       // procedural texture resolution (tiled)
-  double procedural_size_m = 204.8;    // metres covered by one tile (10 cm texels)
-  int detail_size_px = 256;            // fine detail texture, tiled
+  double procedural_size_m = 51.2;     // metres covered by one tile: 2.5 cm texels, about a pixel's footprint
+                                       // from 5 m (wider than any view from that height, so the tiling is unseen)
+  int detail_size_px = 256;            // optional fine detail texture, tiled (for coarse aerial images)
   double detail_tile_m = 2.0;          // metres per detail tile
-  double detail_strength = 1.0;        // 0 = no fine detail
+  double detail_strength = 0.0;        // 0 = none (it costs a second texture fetch per pixel, ~1 ms a frame)
   double extent_m = 500.0;             // the ground spans +-extent metres around the origin
   template <class V>
   void visit(V& v) {
