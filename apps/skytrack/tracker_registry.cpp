@@ -1,6 +1,8 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "skytrack/tinydrone/tinydrone_kcf_tracker.hpp"
+#include "skytrack/tinydrone/tinydrone_tracker.hpp"
 #include "skytrack/vision/kcf_tracker.hpp"
 
 namespace skytrack::app {
@@ -9,6 +11,8 @@ vision::TrackerRegistry make_tracker_registry() {
   vision::TrackerRegistry registry;
   vision::register_opencv_trackers(registry);
   vision::register_kcf_trackers(registry);
+  tinydrone::register_tinydrone_trackers(registry);
+  tinydrone::register_tinydrone_kcf_trackers(registry);
   return registry;
 }
 

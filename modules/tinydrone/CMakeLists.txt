@@ -1,0 +1,30 @@
+# skytrack::tinydrone: the tiny-drone tracking framework of seed 004 (Son et al. 2021) and its
+# combinations with the project's trackers.
+skytrack_add_module(NAME tinydrone
+  SOURCES
+    src/kalman_predictor.cpp
+    src/optical_flow_tracker.cpp
+    src/histogram_tracker.cpp
+    src/refinement.cpp
+    src/tinydrone_tracker.cpp
+    src/consensus.cpp
+    src/tinydrone_kcf_tracker.cpp
+  PUBLIC_DEPS skytrack::vision Eigen3::Eigen opencv_core
+  PRIVATE_DEPS opencv_imgproc opencv_video
+)
+
+skytrack_add_test(NAME tinydrone_test
+  SOURCES
+    test/synthetic_sequence.cpp
+    test/kalman_predictor_test.cpp
+    test/refinement_test.cpp
+    test/optical_flow_tracker_test.cpp
+    test/histogram_tracker_test.cpp
+    test/tinydrone_tracker_test.cpp
+    test/consensus_test.cpp
+    test/tinydrone_kcf_tracker_test.cpp
+  DEPS skytrack::tinydrone opencv_imgproc)
+
+skytrack_add_benchmark(NAME tinydrone_bench
+  SOURCES bench/tinydrone_bench.cpp test/synthetic_sequence.cpp
+  DEPS skytrack::tinydrone opencv_imgproc)
