@@ -2,26 +2,41 @@
 // skytrack's own KCF tracker with scale adaptation, target-loss detection and re-detection.
 //
 // Translation: the kernelized correlation filter of Henriques, Caseiro, Martins, Batista, "High-Speed
-// Tracking with Kernelized Correlation Filters", TPAMI 2015, with 31-channel fHOG features and the
-// Gaussian kernel (eq. 31), trained by kernel ridge regression in the Fourier domain (eq. 17),
-// evaluated over all cyclic shifts at once (eq. 22) and updated by linear interpolation (sec. 7).
-// Additions (each a parameter): a fixed template size, so that tiny targets (10 x 8 px drones in
-// 320 x 256 thermal video) are upsampled and large ones downsampled to one cost; a sub-cell peak by
-// a parabola through the peak and its neighbours along each axis; and the DSST scale filter
-// (scale_filter.hpp).
+// Tracking with Kernelized Correlation Filters", TPAMI 2015, with 31-channel fHOG features (of the
+// grey patch, as the authors' code does) and the Gaussian kernel (eq. 31), trained by kernel ridge
+// regression in the Fourier domain (eq. 17), evaluated over all cyclic shifts at once (eq. 22) and
+// updated by linear interpolation (sec. 7), with the paper's parameters (padding 1.5, lambda 1e-4,
+// output sigma factor 0.1, interpolation 0.02, kernel sigma 0.5, cell 4).
+// Additions, each a parameter, each measured on the 15 real sequences of ../shared/datasets (the
+// `kcf-paper` registration switches them off):
+//   - a fixed template size, so that tiny targets (10 x 8 px drones in 320 x 256 thermal video) are
+//     upsampled and large ones downsampled to one cost; a sub-cell peak by a parabola through the
+//     peak and its neighbours along each axis;
+//   - per-cell colour (Lab; intensity for grey frames) beside fHOG, which is blind to colour and,
+//     being contrast-normalised, to a bright dot on a dim sky;
+//   - the cosine window narrowed by a Gaussian of the target's size (window_sigma_factor): with the
+//     plain window the context (a treeline, a textured ground) outweighs a small target and the filter
+//     follows the context;
+//   - a second look where the target's smoothed image velocity puts it, and, when the peak is
+//     uncertain (a jolt of the camera, fast motion), at the 8 windows one step around;
+//   - the DSST scale filter (scale_filter.hpp).
 //
 // Loss and re-detection follow seed 000, section III-B: the target is lost when the response peak
-// falls under loss_threshold (0.17 in the paper); between that and uncertain_threshold the status is
-// uncertain. While lost, the model is frozen and the reported box stays where the target was last
-// seen (status lost), and each frame a frame-difference moving-object detector with camera-motion
-// compensation (skytrack::detection::MotionDetector) proposes candidate windows of the target's
-// size centred on its blobs; each is scored by the KCF regression function and the best one above
-// redetect_threshold re-acquires the target, provided its response is also a clear single peak
-// (peak-to-sidelobe ratio of at least redetect_min_psr): on textured clutter the peak alone reaches
-// 0.2-0.25 by chance, with a flat response around it. The window at the last known position (carried along
-// with the estimated camera motion) is scored every frame too, and when the blobs leave budget to
-// spare, windows on square rings of growing radius around it are scored in turn ("a search that
-// widens around the last known position").
+// falls under loss_threshold (0.17 in the paper) or, a sudden occlusion, under relative_loss_factor
+// times its running average; between that and uncertain_threshold the status is uncertain. While
+// lost, the model is frozen and the reported box stays where the target was last seen (status lost),
+// and each frame a frame-difference moving-object detector with camera-motion compensation
+// (skytrack::detection::MotionDetector) proposes candidate windows of the target's size centred on
+// its blobs; each is scored by the KCF regression function and the best one above the threshold
+// re-acquires the target (redetect_threshold, and redetect_relative_factor times the running average
+// before the loss), provided that its response is a clear single peak (peak-to-sidelobe ratio at
+// least redetect_min_psr: on textured clutter the peak alone reaches 0.2-0.25 by chance, with a flat
+// response around it) and that its colours match the target's (colour_model.hpp: a second person in
+// another shirt matches the KCF model as well as the target does). The window at the last known
+// position (carried along with the estimated camera motion) is scored every frame too, and when the
+// blobs leave budget to spare, windows on square rings of growing radius around it are scored in turn
+// ("a search that widens around the last known position"). The size of the candidates is the last
+// tracked size (the paper's initial size, adapted by the scale filter).
 
 #include <opencv2/core.hpp>
 
