@@ -84,7 +84,7 @@ struct KcfParams {
   double loss_threshold = 0.17;      // response peak under which the target is lost; seed 000 III-B
   double relative_loss_factor = 0.4; // also lost when the peak falls under this x its running average (sudden occlusion); skytrack
   double peak_average_rate = 0.1;    // update rate of that running average of the peak
-  double uncertain_threshold = 0.25; // peak under which the status is uncertain (and the model learns slower)
+  double uncertain_threshold = 0.25; // peak under which the status is uncertain: no scale or colour update, local search
   double uncertain_learning_factor = 1.0;  // interp_factor is multiplied by this while uncertain (0: frozen); tuned
   double min_visible_fraction = 0.2; // a target box less visible than this in the image is lost
   int psr_exclusion_cells = 2;       // PSR side lobe excludes this many cells around the peak (Bolme et al. CVPR 2010)
