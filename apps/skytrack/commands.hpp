@@ -21,5 +21,6 @@ using CommandRun = std::function<int()>;
 void add_track_command(CLI::App& app, CommandRun& run);
 void add_bench_command(CLI::App& app, CommandRun& run);
 void add_trackers_command(CLI::App& app, CommandRun& run);
+void add_sim_command(CLI::App& app, CommandRun& run);
 
 }  // namespace skytrack::app

@@ -11,3 +11,6 @@ skytrack_add_test(NAME pipeline_test
     test/nav_filter_test.cpp
     test/pipeline_test.cpp
   DEPS skytrack::pipeline)
+
+# The simulator adapter: the closed loop with the camera in the loop, and its metrics.
+add_subdirectory(closed_loop)

@@ -1,0 +1,15 @@
+# Adapter target: the onboard pipeline driven by the lockstep simulator (skytrack::sim).
+skytrack_add_module(NAME closed_loop
+  SOURCES
+    src/metrics.cpp
+    src/closed_loop.cpp
+  PUBLIC_DEPS skytrack::pipeline skytrack::sim opencv_core
+)
+
+skytrack_add_test(NAME closed_loop_metrics_test
+  SOURCES test/metrics_test.cpp
+  DEPS skytrack::closed_loop)
+
+skytrack_add_test(NAME closed_loop_test
+  SOURCES test/closed_loop_test.cpp
+  DEPS skytrack::closed_loop skytrack::vision)
