@@ -14,3 +14,9 @@ skytrack_add_test(NAME skytrack_overlay_test
   SOURCES overlay_test.cpp ../overlay.cpp
   DEPS skytrack::vision opencv_imgproc)
 target_include_directories(skytrack_overlay_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+skytrack_add_test(NAME skytrack_sim_cli_test
+  SOURCES sim_cli_test.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(skytrack_sim_cli_test PRIVATE SKYTRACK_BIN="$<TARGET_FILE:skytrack>")
+add_dependencies(skytrack_sim_cli_test skytrack)

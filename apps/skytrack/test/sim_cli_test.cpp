@@ -1,0 +1,139 @@
+// End-to-end tests of `skytrack sim`: the built binary runs short closed-loop simulations as a child
+// process; the tests check its exit codes, messages and the files it writes.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int rc = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+class SimCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / (std::string("skytrack_sim_cli_") + info->name() + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  RunResult run(const std::string& args) const {
+    const std::string cmd = "cd " + quote(dir_.string()) + " && " + quote(SKYTRACK_BIN) + " " + args + " >" +
+                            quote((dir_ / "stdout.txt").string()) + " 2>" + quote((dir_ / "stderr.txt").string());
+    const int status = std::system(cmd.c_str());
+    RunResult r;
+    r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = read_text(dir_ / "stdout.txt");
+    r.err = read_text(dir_ / "stderr.txt");
+    return r;
+  }
+  [[nodiscard]] nlohmann::json json(const fs::path& p) const { return nlohmann::json::parse(read_text(dir_ / p)); }
+  fs::path dir_;
+};
+
+#define EXPECT_CONTAINS(haystack, needle) \
+  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "in: " << (haystack)
+
+TEST_F(SimCli, OneShortRunWritesEveryOutput) {
+  const RunResult r = run("sim --duration 3 --seed 4 --output o --quiet");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_CONTAINS(r.out, "seed 4: target in view");
+  const auto j = json("o/summary.json");
+  for (const char* key :
+       {"target_in_view_fraction", "frames_tracked_fraction", "following_distance_rmse_m", "target_position_rmse_m",
+        "target_velocity_rmse_m_s", "occlusions", "reacquired_occlusions", "reacquisition_time_s",
+        "command_total_variation", "realtime_factor"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["seed"], 4);
+  EXPECT_EQ(j["controller"], "lyapunov");
+  EXPECT_GT(j["target_in_view_fraction"].get<double>(), 0.9);
+  EXPECT_TRUE(j["aggregate"]["target_in_view_fraction"].contains("mean"));
+  for (const char* f : {"control.csv", "frames.csv", "scenario.yaml", "pipeline_params.yaml", "summary.txt", "table_i.md"})
+    EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / f)) << f;
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / "onboard.mp4") || fs::is_regular_file(dir_ / "o" / "onboard.avi"));
+  // 3 s at 10 Hz control: the header and about 30 rows.
+  const std::string control = read_text(dir_ / "o" / "control.csv");
+  EXPECT_GE(std::count(control.begin(), control.end(), '\n'), 30);
+  // Plots need matplotlib; when it is missing the run still succeeds and says why.
+  if (fs::is_regular_file(dir_ / "o" / "top_view.png")) {
+    for (const char* png : {"velocity_commands.png", "image_error.png", "distance.png"})
+      EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / png)) << png;
+  } else {
+    EXPECT_CONTAINS(r.err, "plotting failed");
+  }
+}
+
+TEST_F(SimCli, SeveralRunsAreSummarisedWithTheirSpread) {
+  const RunResult r = run("sim --duration 2 --runs 2 --seed 10 --controller pid --no-video --no-plots --output o -q");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = json("o/summary.json");
+  ASSERT_EQ(j["runs"].size(), 2u);
+  EXPECT_EQ(j["runs"][0]["seed"], 10);
+  EXPECT_EQ(j["runs"][1]["seed"], 11);
+  EXPECT_EQ(j["controller"], "pid");
+  const auto& a = j["aggregate"]["command_total_variation"];
+  EXPECT_LE(a["min"].get<double>(), a["mean"].get<double>());
+  EXPECT_LE(a["mean"].get<double>(), a["max"].get<double>());
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / "seed_10" / "summary.json"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / "seed_11" / "control.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "seed_10" / "onboard.mp4"));
+  EXPECT_CONTAINS(read_text(dir_ / "o" / "table_i.md"), "| all |");
+}
+
+TEST_F(SimCli, BadInputIsAUsageErrorNamingWhatWasWrong) {
+  RunResult r = run("sim --tracker no-such-tracker --duration 1 --output o");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_CONTAINS(r.err, "unknown tracker 'no-such-tracker'");
+  EXPECT_CONTAINS(r.err, "kcf");
+  {
+    std::ofstream f(dir_ / "bad.yaml");
+    f << "duration_s: 5\nvehicle:\n  initial:\n    altitude_mm: 5\n";
+  }
+  r = run("sim --scenario bad.yaml --output o");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_CONTAINS(r.err, "altitude_mm");
+  r = run("sim --controller mpc --output o");
+  EXPECT_EQ(r.rc, 2);
+}
+
+TEST_F(SimCli, DistanceErrorMapIsWritten) {
+  const RunResult r = run("sim --distance-error-map --map-samples 20 --no-plots --output o");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string csv = read_text(dir_ / "o" / "distance_error_map.csv");
+  EXPECT_CONTAINS(csv, "pitch_deg,yaw_deg");
+  // 21 pitches (20..70 deg by 2.5) x 25 yaws (-60..60 by 5) and the header.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21 * 25 + 1);
+}
+
+}  // namespace
