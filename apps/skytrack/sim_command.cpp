@@ -58,6 +58,7 @@ struct SimOptions {
   bool no_video = false;
   bool video_all = false;
   bool no_plots = false;
+  bool no_render = false;       // no images (only with --tracker truth): the control loop alone, fast
   bool quiet = false;
   bool distance_error_map = false;
   int map_samples = 400;
@@ -352,6 +353,7 @@ Result<sim::Scenario> load_scenario(const SimOptions& o) {
     sc = *loaded;
   }
   if (o.duration_s > 0) sc.duration_s = o.duration_s;
+  if (o.no_render) sc.camera.render = false;
   return sc;
 }
 
@@ -442,10 +444,11 @@ int run_sim(const SimOptions& o) {
   }
   params.pipeline.follower.law = o.controller == "pid" ? control::FollowingLaw::kPid : control::FollowingLaw::kLyapunov;
   const auto registry = make_tracker_registry();
-  if (!registry.contains(o.tracker)) {
+  const bool truth_tracker = o.tracker == "truth";
+  if (!truth_tracker && !registry.contains(o.tracker)) {
     std::string known;
     for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
-    std::cerr << "skytrack sim: --tracker: unknown tracker '" << o.tracker << "' (known: " << known << ")\n";
+    std::cerr << "skytrack sim: --tracker: unknown tracker '" << o.tracker << "' (known: truth, " << known << ")\n";
     return kExitUsage;
   }
   YAML::Node tracker_params;
@@ -478,7 +481,9 @@ int run_sim(const SimOptions& o) {
     const uint64_t seed = first_seed + static_cast<uint64_t>(i);
     const fs::path dir = o.runs == 1 ? fs::path(o.output) : fs::path(o.output) / ("seed_" + std::to_string(seed));
     fs::create_directories(dir, ec);
-    auto tracker = registry.create(o.tracker, tracker_params);
+    Result<std::unique_ptr<vision::Tracker>> tracker =
+        truth_tracker ? Result<std::unique_ptr<vision::Tracker>>(std::make_unique<closed_loop::TruthTracker>())
+                      : registry.create(o.tracker, tracker_params);
     if (!tracker) {
       std::cerr << "skytrack sim: --tracker " << o.tracker << ": " << tracker.error().message << "\n";
       return kExitUsage;
@@ -486,7 +491,7 @@ int run_sim(const SimOptions& o) {
     // The onboard video: first run only unless --video-all.
     std::optional<io::VideoWriter> video;
     std::string video_error;
-    if (!o.no_video && (i == 0 || o.video_all)) {
+    if (!o.no_video && sc->camera.render && (i == 0 || o.video_all)) {
       auto w = io::VideoWriter::open((dir / "onboard").string(), cv::Size(sc->camera.width_px, sc->camera.height_px),
                                      sc->rates.video_hz);
       if (w)
@@ -651,7 +656,8 @@ void add_sim_command(CLI::App& app, CommandRun& run) {
       ->check(CLI::IsMember({"lyapunov", "pid"}));
   cmd->add_option("--seed", opt->seed, "Seed of the first run (default: the scenario's seed)");
   cmd->add_option("--runs", opt->runs, "Number of runs, seeds seed .. seed + runs - 1")->check(CLI::Range(1, 100000));
-  cmd->add_option("--tracker", opt->tracker, "Tracker name (see `skytrack trackers`)");
+  cmd->add_option("--tracker", opt->tracker,
+                  "Tracker name (see `skytrack trackers`), or truth: the simulator's ground-truth box (control alone)");
   cmd->add_option("--tracker-config", opt->tracker_config, "YAML map of tracker parameters")->check(CLI::ExistingFile);
   cmd->add_option("--config", opt->config, "YAML of pipeline, nav and evaluation parameters")->check(CLI::ExistingFile);
   cmd->add_option("--duration", opt->duration_s, "Override the scenario's duration, seconds")->check(CLI::Range(0.1, 1e6));
@@ -659,6 +665,8 @@ void add_sim_command(CLI::App& app, CommandRun& run) {
   cmd->add_flag("--no-video", opt->no_video, "Do not write the onboard video");
   cmd->add_flag("--video-all", opt->video_all, "Write the onboard video of every run (default: the first)");
   cmd->add_flag("--no-plots", opt->no_plots, "Do not draw the plots");
+  cmd->add_flag("--no-render", opt->no_render,
+                "Render no images (with --tracker truth: the estimator and controllers alone, much faster)");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress on stderr");
   cmd->add_flag("--distance-error-map", opt->distance_error_map,
                 "Write the seed 000 Fig. 8 distance-estimation error map instead of running the loop");

@@ -127,6 +127,19 @@ TEST_F(SimCli, BadInputIsAUsageErrorNamingWhatWasWrong) {
   EXPECT_EQ(r.rc, 2);
 }
 
+TEST_F(SimCli, TheTruthTrackerRunsWithoutRendering) {
+  RunResult r = run("sim --tracker truth --no-render --duration 20 --no-plots --output o -q");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = json("o/summary.json");
+  EXPECT_EQ(j["tracker"], "truth");
+  EXPECT_EQ(j["frames_rendered"], 0);
+  EXPECT_GE(j["target_in_view_fraction"].get<double>(), 0.98);
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "onboard.mp4"));
+  r = run("sim --no-render --duration 1 --output o2");  // KCF needs images
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_CONTAINS(r.err, "render");
+}
+
 TEST_F(SimCli, DistanceErrorMapIsWritten) {
   const RunResult r = run("sim --distance-error-map --map-samples 20 --no-plots --output o");
   ASSERT_EQ(r.rc, 0) << r.err;

@@ -71,6 +71,31 @@ void fill_truth(const sim::TargetImageTruth& t, const PinholeCamera& camera, Fra
 
 }  // namespace
 
+Status TruthTracker::init(const cv::Mat& /*frame*/, const cv::Rect2d& box_px) {
+  if (!(box_px.width > 0.0 && box_px.height > 0.0))
+    return make_error(ErrorCode::kInvalidArgument, "TruthTracker::init: the box must have a positive size");
+  initialized_ = true;
+  last_box_px_ = box_px;
+  return ok_status();
+}
+
+Result<vision::TrackOutput> TruthTracker::update(const cv::Mat& /*frame*/) {
+  if (!initialized_) return make_error(ErrorCode::kFailedPrecondition, "TruthTracker::update before init");
+  vision::TrackOutput out;
+  const cv::Rect2d& visible = truth_.visible_box_px;
+  if (truth_.in_fov && truth_.visible_fraction >= min_visible_ && visible.area() > 0.0) {
+    out.box_px = visible;
+    out.confidence = truth_.visible_fraction;
+    out.status = vision::TrackStatus::kTracking;
+    last_box_px_ = visible;
+  } else {
+    out.box_px = last_box_px_;
+    out.confidence = 0.0;
+    out.status = vision::TrackStatus::kLost;
+  }
+  return out;
+}
+
 pipeline::PipelineParams adapt_pipeline_params(pipeline::PipelineParams p, const sim::Scenario& sc) {
   const sim::GimbalParams& g = sc.gimbal;
   p.gimbal_stabilized = g.stabilized;
@@ -110,9 +135,11 @@ Result<RunResult> run_closed_loop(const sim::Scenario& scenario, uint64_t seed, 
                                   std::unique_ptr<vision::Tracker> tracker, const RunHooks& hooks) {
   const Stopwatch wall;
   const double cpu0 = process_cpu_s();
-  if (!scenario.camera.render)
+  auto* truth_tracker = dynamic_cast<TruthTracker*>(tracker.get());
+  if (!scenario.camera.render && !truth_tracker)
     return make_error(ErrorCode::kInvalidArgument,
-                      "run_closed_loop: the scenario does not render (camera.render = false); the tracker needs images");
+                      "run_closed_loop: the scenario does not render (camera.render = false); the tracker needs images "
+                      "(only the truth tracker runs without them)");
   auto sim_r = sim::Simulator::create(scenario, seed);
   if (!sim_r) return sim_r.error();
   sim::Simulator& sim = **sim_r;
@@ -167,6 +194,7 @@ Result<RunResult> run_closed_loop(const sim::Scenario& scenario, uint64_t seed, 
       auto nav_now = nav.state_at(out.t);
       if (nav_cap && nav_now) {
         const pipeline::FrameInput in{f.t_capture, f.image_bgr, *nav_cap};
+        if (truth_tracker) truth_tracker->set_truth(f.target);
         const Stopwatch sw_pipe;
         if (!selected) {
           if (selectable(f, camera, params)) {

@@ -112,6 +112,22 @@ TEST(ClosedLoop, AFullOcclusionIsBridgedAndTheTargetReacquired) {
   EXPECT_GE(m.target_in_view_fraction, 0.9);
 }
 
+TEST(ClosedLoop, TheTruthTrackerRunsTheControlLoopWithoutImages) {
+  sim::Scenario sc = short_default(30.0);
+  sc.camera.render = false;
+  auto r = run_closed_loop(sc, 2, ClosedLoopParams{}, std::make_unique<TruthTracker>());
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  EXPECT_GE(r->metrics.target_in_view_fraction, 0.98);
+  EXPECT_GE(r->metrics.frames_tracked_fraction, 0.98);
+  EXPECT_LT(r->metrics.target_position_rmse_m, 2.0);
+  EXPECT_EQ(r->sim_stats.frames_rendered, 0);
+  auto again = run_closed_loop(sc, 2, ClosedLoopParams{}, std::make_unique<TruthTracker>());
+  ASSERT_TRUE(again.ok());
+  ASSERT_EQ(r->control.size(), again->control.size());
+  for (std::size_t i = 0; i < r->control.size(); ++i)
+    ASSERT_EQ(r->control[i].p_world_uav_m, again->control[i].p_world_uav_m) << "control step " << i;
+}
+
 TEST(ClosedLoop, ScenariosThatCannotRunAreErrors) {
   sim::Scenario sc = short_default(1.0);
   sc.camera.render = false;

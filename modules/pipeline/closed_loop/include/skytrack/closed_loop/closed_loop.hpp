@@ -49,6 +49,26 @@ struct ClosedLoopParams {
   }
 };
 
+// A tracker that reports the simulator's ground truth: the target's visible box while at least
+// min_visible_fraction of it is visible, lost otherwise. It isolates the estimator, strategy and
+// controllers from the tracker's errors, as seed 000 VI-D compares its control laws in a simulation without
+// vision, and needs no images (it runs with camera.render = false). run_closed_loop feeds it the truth of
+// each frame before the pipeline asks it.
+class TruthTracker final : public vision::Tracker {
+ public:
+  explicit TruthTracker(double min_visible_fraction = 0.3) : min_visible_(min_visible_fraction) {}
+  [[nodiscard]] std::string name() const override { return "truth"; }
+  Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override;
+  Result<vision::TrackOutput> update(const cv::Mat& frame) override;
+  void set_truth(const sim::TargetImageTruth& truth) { truth_ = truth; }
+
+ private:
+  double min_visible_;
+  bool initialized_ = false;
+  sim::TargetImageTruth truth_;
+  cv::Rect2d last_box_px_;
+};
+
 // The pipeline parameters for a scenario's hardware (what adapt_to_scenario applies).
 pipeline::PipelineParams adapt_pipeline_params(pipeline::PipelineParams params, const sim::Scenario& scenario);
 
@@ -77,7 +97,8 @@ struct RunHooks {
 };
 
 // Runs the scenario with `seed` (overriding scenario.seed) and the given tracker. Errors: the simulator
-// cannot start (renderer, scenario), the target is never selectable, tracker or pipeline errors.
+// cannot start (renderer, scenario), a scenario without rendering for a tracker other than TruthTracker,
+// the target is never selectable, tracker or pipeline errors.
 Result<RunResult> run_closed_loop(const sim::Scenario& scenario, uint64_t seed, const ClosedLoopParams& params,
                                   std::unique_ptr<vision::Tracker> tracker, const RunHooks& hooks = {});
 
