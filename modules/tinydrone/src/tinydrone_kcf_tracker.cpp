@@ -48,6 +48,7 @@ Status TinyDroneKcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   last_output_ = last_confirmed_ = box;
   lost_ = false;
   kcf_dissent_run_ = 0;
+  kcf_lost_run_ = 0;
   frames_ = 0;
   trace_ = {};
   initialized_ = true;
@@ -121,11 +122,16 @@ Result<vision::TrackOutput> TinyDroneKcfTracker::update(const cv::Mat& frame) {
   } else {
     // KCF uncertain or lost: Fig. 2 generalised decides between the trackers and the prediction. An
     // uncertain KCF box counts as a motion-like opinion (it alone does not confirm), and a frame in
-    // which KCF reports lost is never a confirmed one while KCF is on: after max_mistracking_frames
-    // of them the framework declares the target lost and waits for KCF's re-detection.
+    // which KCF reports lost is never a confirmed one while KCF is on: after max_kcf_lost_frames of
+    // them in a row the framework declares the target lost and waits for KCF's re-detection.
     kcf_dissent_run_ = 0;
     const std::vector<Candidate> candidates = {{trace_.kcf, false}, {trace_.optical_flow, false}, {trace_.histogram, true}};
     r = consensus_.decide(trace_.predicted_px, candidates, /*confirmable=*/!(kcf_ && kcf_status == vision::TrackStatus::kLost));
+  }
+  kcf_lost_run_ = kcf_ && kcf_status == vision::TrackStatus::kLost ? kcf_lost_run_ + 1 : 0;
+  if (kcf_lost_run_ >= params_.max_kcf_lost_frames) {
+    r.lost = true;
+    kcf_lost_run_ = 0;
   }
   r.agrees.assign(3, false);
   r.agrees[kKcfCandidate] = near(trace_.kcf, r.output_px);

@@ -51,7 +51,7 @@ void check_dropout(TinyDroneKcfTracker& t, const char* what) {
       back_at = k;
   }
   ASSERT_GT(lost_from, 0) << what;
-  EXPECT_LE(lost_from, begin + 16) << what;  // within max_mistracking_frames (15) of the loss, plus KCF noticing it
+  EXPECT_LE(lost_from, begin + 16) << what;  // within max_kcf_lost_frames / max_mistracking_frames of the loss, plus KCF noticing it
   ASSERT_GT(back_at, 0) << what << ": never re-acquired";
   EXPECT_LE(back_at, end + 10) << what;
 }

@@ -19,8 +19,9 @@
 //    trajectory, away from KCF, for kcf_dissent_frames frames in a row: KCF drifted, the output is
 //    the optical-flow box and KCF restarts there;
 //  - KCF uncertain or lost: the consensus (consensus.hpp) decides between KCF's box, optical flow,
-//    histogram and B_P. While KCF reports lost no frame is a confirmed one, so that after
-//    max_mistracking_frames such frames the framework declares the target lost;
+//    histogram and B_P. While KCF reports lost no frame is a confirmed one, and after
+//    max_kcf_lost_frames such frames in a row (a short bridge over KCF's false alarms: a true
+//    absence must read lost for the state-accuracy metric) the framework declares the target lost;
 //  - the output updates the others: optical flow that disagrees with a confirmed output restarts on
 //    it (Fig. 2 rule 2 generalised), otherwise its box moves to the output; the histogram model is
 //    fine-tuned periodically from positive points that agree; the predictor is corrected with the
@@ -56,6 +57,7 @@ struct TinyDroneKcfParams {
   bool reinit_kcf = true;          // a confident KCF outvoted by optical flow + histogram + trajectory restarts where they are
   int kcf_dissent_frames = 5;      // ... after this many frames in a row
   bool kcf_size = true;            // the output takes KCF's (DSST) size when KCF gives it; else the size stays the initial one
+  int max_kcf_lost_frames = 5;     // frames in a row KCF may report lost while the others bridge (its false alarms), then the target is lost; tuned on the 15 sequences
   double lost_search_growth = 0.2; // while lost, the histogram search region grows by this times its size per frame; implementation choice
   double lost_search_max_factor = 8.0;  // ... up to this times its tracking size
 
@@ -73,6 +75,7 @@ struct TinyDroneKcfParams {
     v.field("reinit_kcf", reinit_kcf);
     v.field("kcf_dissent_frames", kcf_dissent_frames, 1, 100000);
     v.field("kcf_size", kcf_size);
+    v.field("max_kcf_lost_frames", max_kcf_lost_frames, 1, 100000);
     v.field("lost_search_growth", lost_search_growth, 0.0, 100.0);
     v.field("lost_search_max_factor", lost_search_max_factor, 1.0, 1000.0);
   }
@@ -121,6 +124,7 @@ class TinyDroneKcfTracker final : public vision::Tracker {
   int kcf_dissent_run_ = 0;     // frames in a row that optical flow + histogram outvoted a confident KCF
   long frames_ = 0;
   int lost_frames_ = 0;         // frames since the target was declared lost
+  int kcf_lost_run_ = 0;        // frames in a row that KCF reported lost while the framework tracked
   cv::Size2d size0_px_;
   cv::Rect2d last_output_;
   cv::Rect2d last_confirmed_;
