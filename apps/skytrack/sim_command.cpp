@@ -220,6 +220,7 @@ nlohmann::json metrics_json(const closed_loop::RunMetrics& m) {
   j["realtime_factor"] = m.realtime_factor;
   j["realtime_factor_cpu"] = m.realtime_factor_cpu;
   j["yaw_rate_total_variation_rad_s"] = m.yaw_rate_total_variation_rad_s;
+  j["relative_position_rmse_m"] = m.relative_position_rmse_m;
   j["distance_estimate_rmse_m"] = m.distance_estimate_rmse_m;
   j["mean_distance_m"] = m.mean_distance_m;
   j["min_distance_m"] = m.min_distance_m;
@@ -244,7 +245,7 @@ const std::vector<std::string>& aggregated_keys() {
   static const std::vector<std::string> keys = {
       "target_in_view_fraction", "frames_tracked_fraction", "following_distance_rmse_m", "target_position_rmse_m",
       "target_velocity_rmse_m_s", "occlusions", "reacquired_occlusions", "command_total_variation", "realtime_factor",
-      "realtime_factor_cpu", "yaw_rate_total_variation_rad_s", "distance_estimate_rmse_m", "mean_distance_m",
+      "realtime_factor_cpu", "yaw_rate_total_variation_rad_s", "relative_position_rmse_m", "distance_estimate_rmse_m", "mean_distance_m",
       "lost_fraction", "observing_fraction", "following_fraction", "hold_fraction"};
   return keys;
 }
@@ -269,7 +270,8 @@ std::string human_summary(const closed_loop::RunResult& r) {
   }
   os << "\n  distance " << format_number("%.1f", m.mean_distance_m) << " m mean [" << format_number("%.1f", m.min_distance_m) << ", "
      << format_number("%.1f", m.max_distance_m) << "], outside the band RMSE " << format_number("%.2f", m.following_distance_rmse_m)
-     << " m; target position RMSE " << format_number("%.2f", m.target_position_rmse_m) << " m, velocity RMSE "
+     << " m; target position RMSE " << format_number("%.2f", m.target_position_rmse_m) << " m (relative to the vehicle "
+     << format_number("%.2f", m.relative_position_rmse_m) << " m), velocity RMSE "
      << format_number("%.2f", m.target_velocity_rmse_m_s) << " m/s\n  modes: observing " << format_number("%.0f", 100 * m.observing_fraction)
      << " %, following " << format_number("%.0f", 100 * m.following_fraction) << " %, hover " << format_number("%.0f", 100 * m.hold_fraction)
      << " %; command total variation " << format_number("%.1f", m.command_total_variation) << " m/s; "

@@ -91,7 +91,7 @@ RunMetrics compute_metrics(const std::vector<FrameRecord>& frames, const std::ve
   }
 
   // Control steps.
-  double dist_sq = 0, pos_sq = 0, vel_sq = 0, dest_sq = 0, dsum = 0;
+  double dist_sq = 0, pos_sq = 0, rel_sq = 0, vel_sq = 0, dest_sq = 0, dsum = 0;
   int64_t n_active = 0, n_est = 0, n_obs = 0, n_fol = 0, n_hold = 0;
   m.min_distance_m = std::numeric_limits<double>::infinity();
   m.max_distance_m = 0.0;
@@ -107,6 +107,7 @@ RunMetrics compute_metrics(const std::vector<FrameRecord>& frames, const std::ve
     if (c.estimate_valid) {
       ++n_est;
       pos_sq += (c.p_world_target_est_m - c.p_world_target_m).squaredNorm();
+      rel_sq += ((c.p_world_target_est_m - c.p_world_uav_nav_m) - (c.p_world_target_m - c.p_world_uav_m)).squaredNorm();
       vel_sq += (c.v_world_target_est_m_s - c.v_world_target_m_s).squaredNorm();
       const double de = c.estimated_distance_m - c.true_distance_m;
       dest_sq += de * de;
@@ -133,6 +134,7 @@ RunMetrics compute_metrics(const std::vector<FrameRecord>& frames, const std::ve
   m.following_distance_rmse_m = rms(dist_sq, n_active);
   m.target_position_rmse_m = rms(pos_sq, n_est);
   m.target_velocity_rmse_m_s = rms(vel_sq, n_est);
+  m.relative_position_rmse_m = rms(rel_sq, n_est);
   m.distance_estimate_rmse_m = rms(dest_sq, n_est);
   m.mean_distance_m = n_active > 0 ? dsum / n_active : 0.0;
   if (n_active > 0) {

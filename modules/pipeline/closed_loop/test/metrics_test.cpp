@@ -115,6 +115,7 @@ TEST(Metrics, ControlErrorsAgainstTheBandAndTheTruth) {
     r.estimate_valid = true;
     r.p_world_target_m = Vec2(1.0, 2.0);
     r.p_world_target_est_m = Vec2(1.0, 2.0) + Vec2(0.3, 0.4);  // 0.5 m off
+    r.p_world_uav_nav_m = Vec2(0.3, 0.4);                       // the navigation error explains all of it
     r.v_world_target_m_s = Vec2(1.0, 0.0);
     r.v_world_target_est_m_s = Vec2(1.2, 0.0);
     r.mode = k < 2 ? control::TrackingMode::kObserving : control::TrackingMode::kFollowing;
@@ -137,6 +138,7 @@ TEST(Metrics, ControlErrorsAgainstTheBandAndTheTruth) {
   const RunMetrics m = compute_metrics({}, c, EvaluationParams{});
   EXPECT_NEAR(m.following_distance_rmse_m, std::sqrt((4.0 + 1.0) / 4.0), 1e-12);
   EXPECT_NEAR(m.target_position_rmse_m, 0.5, 1e-12);
+  EXPECT_NEAR(m.relative_position_rmse_m, 0.0, 1e-12);
   EXPECT_NEAR(m.target_velocity_rmse_m_s, 0.2, 1e-12);
   EXPECT_NEAR(m.distance_estimate_rmse_m, 0.1, 1e-12);
   EXPECT_NEAR(m.command_total_variation, 3.0 + 4.0 + 5.0, 1e-12);  // |(3,0)| + |(0,4)| + |(-3,-4)|

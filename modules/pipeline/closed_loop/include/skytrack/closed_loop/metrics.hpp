@@ -122,6 +122,8 @@ struct RunMetrics {
   double realtime_factor = 0.0;                // simulated / wall-clock time (filled by the runner)
   double realtime_factor_cpu = 0.0;            // simulated / process CPU time (all threads)
   // Also reported.
+  double relative_position_rmse_m = 0.0;       // the same for the target relative to the vehicle (estimate minus the
+                                               // vehicle's navigated position vs the truth): without navigation error
   double distance_estimate_rmse_m = 0.0;       // |d used by the follower - true d|
   double mean_distance_m = 0.0, min_distance_m = 0.0, max_distance_m = 0.0;
   double lost_fraction = 0.0;                  // processed frames in the lost phase
