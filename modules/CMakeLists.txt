@@ -1,9 +1,14 @@
-# Dependencies point one way:
+# One folder and target per module. Dependencies point one way:
 #   core <- io, detection <- vision <- tinydrone <- eval
-#   core <- estimation <- control <- sim; vision, control, estimation <- pipeline <- apps
-# While modules are being added in parallel, a folder is included once it has its CMakeLists.txt.
-foreach(module core io detection vision tinydrone eval estimation control sim pipeline)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
-endforeach()
+#   core <- estimation <- control <- sim
+#   vision, estimation, control <- pipeline (and its closed_loop adapter, with sim) <- apps
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(detection)
+add_subdirectory(vision)
+add_subdirectory(tinydrone)
+add_subdirectory(eval)
+add_subdirectory(estimation)
+add_subdirectory(control)
+add_subdirectory(sim)
+add_subdirectory(pipeline)
