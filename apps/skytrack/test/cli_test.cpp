@@ -2,6 +2,8 @@
 // (without a display) and checks its exit code, its messages and the files it writes.
 #include <gtest/gtest.h>
 
+#include "binary_test.hpp"
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -26,25 +28,16 @@ extern char** environ;
 
 namespace {
 
+using skytrack_test::quote;
+using skytrack_test::read_text;
+using skytrack_test::RunResult;
+
 const fs::path kFixtureDir = fs::path(SKYTRACK_SOURCE_DIR) / "data/fixtures/halmstad_V_DRONE_001";
 const fs::path kFixtureVideo = kFixtureDir / "V_DRONE_001.mp4";
 const fs::path kFixtureGt = kFixtureDir / "groundtruth_rect.txt";
 constexpr const char* kHeader = "frame,time_s,x,y,w,h,confidence,status";
 // A fast OpenCV tracker, so the tests run in seconds.
 constexpr const char* kFastTracker = "opencv-mosse";
-
-struct RunResult {
-  int rc = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::vector<std::string> read_lines(const fs::path& p) {
   std::ifstream in(p);
@@ -62,12 +55,6 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return parts;
 }
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 int count_video_frames(const fs::path& p) {
   cv::VideoCapture cap(p.string());
   if (!cap.isOpened()) return -1;
@@ -83,30 +70,9 @@ std::string fixture_gt_line(int index) {
   return lines.at(static_cast<std::size_t>(index));
 }
 
-class Cli : public ::testing::Test {
+class Cli : public skytrack_test::BinaryTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("skytrack_cli_") + info->name() + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
-  // Runs `skytrack <args>` in the test's directory, with no display.
-  RunResult run(const std::string& args) const {
-    const std::string cmd = "cd " + quote(dir_.string()) + " && env -u DISPLAY -u WAYLAND_DISPLAY " + quote(SKYTRACK_BIN) +
-                            " " + args + " >" + quote((dir_ / "stdout.txt").string()) + " 2>" +
-                            quote((dir_ / "stderr.txt").string());
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_text(dir_ / "stdout.txt");
-    r.err = read_text(dir_ / "stderr.txt");
-    return r;
-  }
+  Cli() : BinaryTest("skytrack_cli_") {}
 
   [[nodiscard]] std::string out(const std::string& name) const { return quote((dir_ / name).string()); }
 
@@ -124,7 +90,6 @@ class Cli : public ::testing::Test {
     return folder;
   }
 
-  fs::path dir_;
 };
 
 #define EXPECT_CONTAINS(haystack, needle) \

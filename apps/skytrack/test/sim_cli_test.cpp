@@ -2,6 +2,8 @@
 // process; the tests check its exit codes, messages and the files it writes.
 #include <gtest/gtest.h>
 
+#include "binary_test.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
@@ -18,48 +20,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int rc = -1;
-  std::string out;
-  std::string err;
-};
+using skytrack_test::quote;
+using skytrack_test::read_text;
+using skytrack_test::RunResult;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-class SimCli : public ::testing::Test {
+class SimCli : public skytrack_test::BinaryTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("skytrack_sim_cli_") + info->name() + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-  RunResult run(const std::string& args) const {
-    const std::string cmd = "cd " + quote(dir_.string()) + " && " + quote(SKYTRACK_BIN) + " " + args + " >" +
-                            quote((dir_ / "stdout.txt").string()) + " 2>" + quote((dir_ / "stderr.txt").string());
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_text(dir_ / "stdout.txt");
-    r.err = read_text(dir_ / "stderr.txt");
-    return r;
-  }
+  SimCli() : BinaryTest("skytrack_sim_cli_") {}
+
   [[nodiscard]] nlohmann::json json(const fs::path& p) const { return nlohmann::json::parse(read_text(dir_ / p)); }
-  fs::path dir_;
 };
 
 #define EXPECT_CONTAINS(haystack, needle) \
