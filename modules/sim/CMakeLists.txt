@@ -11,6 +11,7 @@ skytrack_add_module(NAME sim
     src/gimbal.cpp
     src/mesh.cpp
     src/renderer.cpp
+    src/ground_raster.cpp
     src/world.cpp
     src/target.cpp
     src/camera_sensor.cpp

@@ -25,7 +25,7 @@ double process_cpu_s() {
 
 void run(benchmark::State& state, Scenario sc) {
   sc.duration_s = static_cast<double>(state.range(0));
-  double frames = 0.0, render_s = 0.0, wall_s = 0.0, sim_s = 0.0, cpu_s = 0.0;
+  double frames = 0.0, render_s = 0.0, raster_s = 0.0, wall_s = 0.0, sim_s = 0.0, cpu_s = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     auto sim = Simulator::create(sc);
@@ -49,9 +49,12 @@ void run(benchmark::State& state, Scenario sc) {
     sim_s += sc.duration_s;
     frames += static_cast<double>((*sim)->stats().frames_rendered);
     render_s += (*sim)->stats().render_wall_s;
+    raster_s += (*sim)->stats().raster_wall_s;
     state.SetLabel((*sim)->renderer_description());
   }
   state.counters["render_ms_per_frame"] = 1e3 * render_s / frames;
+  state.counters["raster_ms_per_frame"] = 1e3 * raster_s / frames;
+  state.counters["effects_ms_per_frame"] = 1e3 * (render_s - raster_s) / frames;
   state.counters["step_ms_per_frame"] = 1e3 * wall_s / frames;
   state.counters["cpu_ms_per_frame"] = 1e3 * cpu_s / frames;
   state.counters["realtime_factor"] = sim_s / wall_s;

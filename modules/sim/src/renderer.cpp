@@ -7,11 +7,12 @@
 #include <GL/glcorearb.h>
 
 #include <algorithm>
-#include <opencv2/imgproc.hpp>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <string>
+
+#include "ground_raster.hpp"
 
 namespace skytrack::sim {
 
@@ -44,50 +45,6 @@ layout(location = 1) out vec2 o_id;
 void main() {
   o_color = vec4(v_color, 1.0);
   o_id = u_id;
-}
-)";
-
-const char* kGroundVs = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-uniform mat4 u_clip_from_world;
-uniform vec4 u_macro;   // north_max, east_min, 1/size_n, 1/size_e
-uniform float u_detail_inv_tile;
-out vec2 v_uv_macro;
-out vec2 v_uv_detail;
-void main() {
-  gl_Position = u_clip_from_world * vec4(a_pos, 1.0);
-  v_uv_macro = vec2((a_pos.y - u_macro.y) * u_macro.w, (u_macro.x - a_pos.x) * u_macro.z);
-  v_uv_detail = vec2(a_pos.y, -a_pos.x) * u_detail_inv_tile;
-}
-)";
-
-// Without a detail texture: one texture fetch per pixel (each fetch costs llvmpipe about 1 ms per
-// 640x360 frame on one core).
-const char* kGroundPlainFs = R"(#version 330 core
-in vec2 v_uv_macro;
-in vec2 v_uv_detail;
-uniform sampler2D u_macro_tex;
-uniform float u_light;
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out vec2 o_id;
-void main() {
-  o_color = vec4(texture(u_macro_tex, v_uv_macro).rgb * u_light, 1.0);
-  o_id = vec2(0.0);
-}
-)";
-
-const char* kGroundFs = R"(#version 330 core
-in vec2 v_uv_macro;
-in vec2 v_uv_detail;
-uniform sampler2D u_macro_tex;
-uniform sampler2D u_detail_tex;
-uniform float u_light;
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out vec2 o_id;
-void main() {
-  vec3 c = texture(u_macro_tex, v_uv_macro).rgb * (2.0 * texture(u_detail_tex, v_uv_detail).rgb);
-  o_color = vec4(c * u_light, 1.0);
-  o_id = vec2(0.0);
 }
 )";
 
@@ -167,24 +124,6 @@ struct GpuMesh {
   GLsizei count = 0;
 };
 
-// Textures are stored as RGBA8 (llvmpipe's fast sampling path). The detail texture is minified almost
-// everywhere, so it samples the nearest texel of the nearest mip level (a third of the cost of bilinear).
-GLuint upload_texture(const cv::Mat& bgr, GLint wrap, bool nearest) {
-  GLuint tex = 0;
-  glGenTextures(1, &tex);
-  glBindTexture(GL_TEXTURE_2D, tex);
-  cv::Mat bgra;
-  cv::cvtColor(bgr, bgra, cv::COLOR_BGR2BGRA);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, bgra.cols, bgra.rows, 0, GL_BGRA, GL_UNSIGNED_BYTE, bgra.data);
-  glGenerateMipmap(GL_TEXTURE_2D);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, nearest ? GL_NEAREST_MIPMAP_NEAREST : GL_LINEAR_MIPMAP_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, nearest ? GL_NEAREST : GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
-  return tex;
-}
-
 }  // namespace
 
 Eigen::Matrix4d clip_from_camera(double fx, double fy, double cx, double cy, int width, int height, double near_m,
@@ -206,17 +145,11 @@ struct Renderer::Impl {
   EGLContext context = EGL_NO_CONTEXT;
   EGLSurface surface = EGL_NO_SURFACE;
   GLuint fbo = 0, rb_color = 0, rb_id = 0, rb_depth = 0;
-  GLuint object_prog = 0, ground_prog = 0, ground_plain_prog = 0;
+  GLuint object_prog = 0;
   GLint u_clip_from_object = -1, u_world_rot = -1, u_sun_dir = -1, u_sun = -1, u_ambient = -1, u_unlit = -1, u_id = -1;
-  struct GroundUniforms {
-    GLint clip = -1, macro = -1, detail_inv = -1, light = -1, macro_tex = -1, detail_tex = -1;
-  } g_detail, g_plain;
   std::vector<GpuMesh> meshes;
-  GpuMesh ground;
-  GLuint macro_tex = 0, detail_tex = 0;
-  GroundTexture ground_spec;
+  detail::GroundRaster ground;  // drawn on the CPU under the objects (ground_raster.hpp says why)
   bool has_ground = false;
-  bool has_detail = false;
   std::vector<uint8_t> id_buffer;
 
   bool make_current() const {
@@ -235,17 +168,10 @@ Renderer::~Renderer() {
       glDeleteBuffers(1, &m.vbo);
       glDeleteBuffers(1, &m.ebo);
     }
-    glDeleteVertexArrays(1, &impl_->ground.vao);
-    glDeleteBuffers(1, &impl_->ground.vbo);
-    glDeleteBuffers(1, &impl_->ground.ebo);
-    glDeleteTextures(1, &impl_->macro_tex);
-    glDeleteTextures(1, &impl_->detail_tex);
     glDeleteFramebuffers(1, &impl_->fbo);
     GLuint rbs[] = {impl_->rb_color, impl_->rb_id, impl_->rb_depth};
     glDeleteRenderbuffers(3, rbs);
     glDeleteProgram(impl_->object_prog);
-    glDeleteProgram(impl_->ground_prog);
-    glDeleteProgram(impl_->ground_plain_prog);
   }
   eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (impl_->surface != EGL_NO_SURFACE) eglDestroySurface(impl_->display, impl_->surface);
@@ -284,14 +210,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, 
 
   auto op = compile_program(kObjectVs, kObjectFs, "object");
   if (!op) return op.error();
-  auto gp = compile_program(kGroundVs, kGroundFs, "ground");
-  if (!gp) return gp.error();
-  auto gpp = compile_program(kGroundVs, kGroundPlainFs, "ground_plain");
-  if (!gpp) return gpp.error();
   Impl& I = *impl;
   I.object_prog = *op;
-  I.ground_prog = *gp;
-  I.ground_plain_prog = *gpp;
   I.u_clip_from_object = glGetUniformLocation(I.object_prog, "u_clip_from_object");
   I.u_world_rot = glGetUniformLocation(I.object_prog, "u_world_rot");
   I.u_sun_dir = glGetUniformLocation(I.object_prog, "u_sun_dir");
@@ -299,14 +219,6 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, 
   I.u_ambient = glGetUniformLocation(I.object_prog, "u_ambient");
   I.u_unlit = glGetUniformLocation(I.object_prog, "u_unlit");
   I.u_id = glGetUniformLocation(I.object_prog, "u_id");
-  for (auto [prog, u] : {std::pair{I.ground_prog, &I.g_detail}, std::pair{I.ground_plain_prog, &I.g_plain}}) {
-    u->clip = glGetUniformLocation(prog, "u_clip_from_world");
-    u->macro = glGetUniformLocation(prog, "u_macro");
-    u->detail_inv = glGetUniformLocation(prog, "u_detail_inv_tile");
-    u->light = glGetUniformLocation(prog, "u_light");
-    u->macro_tex = glGetUniformLocation(prog, "u_macro_tex");
-    u->detail_tex = glGetUniformLocation(prog, "u_detail_tex");
-  }
 
   glGenFramebuffers(1, &I.fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
@@ -375,34 +287,10 @@ Status Renderer::set_ground(const GroundTexture& ground) {
     return make_error(ErrorCode::kInvalidArgument, "renderer: the ground texture must be a non-empty 8-bit BGR image");
   if (ground.size_n_m <= 0 || ground.size_e_m <= 0 || ground.extent_m <= 0 || ground.detail_tile_m <= 0)
     return make_error(ErrorCode::kInvalidArgument, "renderer: ground sizes must be positive");
-  if (!impl_->make_current()) return make_error(ErrorCode::kInternal, "EGL: cannot make the context current");
-  Impl& I = *impl_;
-  if (I.macro_tex) glDeleteTextures(1, &I.macro_tex);
-  if (I.detail_tex) glDeleteTextures(1, &I.detail_tex);
-  I.macro_tex = upload_texture(ground.macro_bgr, ground.mirror ? GL_MIRRORED_REPEAT : GL_REPEAT, false);
-  I.detail_tex = 0;
-  I.has_detail = !ground.detail_bgr.empty();
-  if (I.has_detail) I.detail_tex = upload_texture(ground.detail_bgr, GL_REPEAT, true);
-  if (!I.ground.vao) {
-    glGenVertexArrays(1, &I.ground.vao);
-    glGenBuffers(1, &I.ground.vbo);
-    glGenBuffers(1, &I.ground.ebo);
-  }
-  const auto e = static_cast<float>(ground.extent_m);
-  const float quad[] = {-e, -e, 0.f, e, -e, 0.f, e, e, 0.f, -e, e, 0.f};
-  const uint32_t idx[] = {0, 1, 2, 0, 2, 3};
-  glBindVertexArray(I.ground.vao);
-  glBindBuffer(GL_ARRAY_BUFFER, I.ground.vbo);
-  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, I.ground.ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, sizeof idx, idx, GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 3 * sizeof(float), nullptr);
-  glBindVertexArray(0);
-  I.ground.count = 6;
-  I.ground_spec = ground;
-  I.has_ground = true;
-  if (glGetError() != GL_NO_ERROR) return make_error(ErrorCode::kInternal, "renderer: OpenGL error while uploading the ground");
+  if (!ground.detail_bgr.empty() && ground.detail_bgr.type() != CV_8UC3)
+    return make_error(ErrorCode::kInvalidArgument, "renderer: the detail texture must be an 8-bit BGR image (or empty)");
+  impl_->ground = detail::GroundRaster(ground);
+  impl_->has_ground = true;
   return ok_status();
 }
 
@@ -414,7 +302,7 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
   glViewport(0, 0, width_, height_);
   const float light_level = static_cast<float>(std::min(1.0, light.ambient + light.sun));
   const float sky[] = {static_cast<float>(light.sky_rgb.x()) * light_level, static_cast<float>(light.sky_rgb.y()) * light_level,
-                       static_cast<float>(light.sky_rgb.z()) * light_level, 1.0f};
+                       static_cast<float>(light.sky_rgb.z()) * light_level, 0.0f};  // alpha 0: ground or sky
   const float zero[] = {0.f, 0.f, 0.f, 0.f};
   glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glClearBufferfv(GL_COLOR, 0, sky);
@@ -449,33 +337,15 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
   glUniform2f(I.u_id, 0.0f, 0.0f);
   draw_items(DrawRole::kScene);
 
-  if (I.has_ground) {
-    const GroundTexture& gs = I.ground_spec;
-    const Impl::GroundUniforms& u = I.has_detail ? I.g_detail : I.g_plain;
-    glUseProgram(I.has_detail ? I.ground_prog : I.ground_plain_prog);
-    const Eigen::Matrix4f cw = clip_from_world.cast<float>();
-    glUniformMatrix4fv(u.clip, 1, GL_FALSE, cw.data());
-    glUniform4f(u.macro, static_cast<float>(gs.north_max_m), static_cast<float>(gs.east_min_m),
-                static_cast<float>(1.0 / gs.size_n_m), static_cast<float>(1.0 / gs.size_e_m));
-    glUniform1f(u.detail_inv, static_cast<float>(1.0 / gs.detail_tile_m));
-    const double up_dot_sun = std::max(0.0, -light.sun_dir_world.normalized().z());
-    glUniform1f(u.light, static_cast<float>(light.ambient + light.sun * up_dot_sun));
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, I.macro_tex);
-    glUniform1i(u.macro_tex, 0);
-    if (I.has_detail) {
-      glActiveTexture(GL_TEXTURE1);
-      glBindTexture(GL_TEXTURE_2D, I.detail_tex);
-      glUniform1i(u.detail_tex, 1);
-    }
-    glBindVertexArray(I.ground.vao);
-    glDrawElements(GL_TRIANGLES, I.ground.count, GL_UNSIGNED_INT, nullptr);
-  }
   glBindVertexArray(0);
 
   rgba_out.create(height_, width_, CV_8UC4);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba_out.data);
+  if (I.has_ground) {
+    const double up_dot_sun = std::max(0.0, -light.sun_dir_world.normalized().z());
+    I.ground.draw(clip_from_world, static_cast<float>(light.ambient + light.sun * up_dot_sun), rgba_out);
+  }
 
   if (coverage != nullptr) {
     *coverage = TargetCoverage{};

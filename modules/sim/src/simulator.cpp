@@ -277,20 +277,25 @@ Status Simulator::render_frame(int64_t t_ns, const Pose3& T_world_cam, const Tar
   const MotionBlurParams& mb = sc.camera.motion_blur;
   const int64_t exposure_ns = static_cast<int64_t>(std::llround(mb.exposure_time_ms * 1e6));
   cv::Mat& rgba = scratch_rgba_;
+  double raster_s = 0.0;
   if (mb.mode == MotionBlurMode::kSupersample && mb.samples > 1 && exposure_ns > 0) {
     cv::Mat acc = cv::Mat::zeros(renderer_->height(), renderer_->width(), CV_32FC4);
     for (int i = 0; i < mb.samples; ++i) {
       const int64_t ti = t_ns - exposure_ns + exposure_ns * (2 * i + 1) / (2 * mb.samples);
       const bool last = i + 1 == mb.samples;
+      const Stopwatch sr;
       if (auto st = render_raw(camera_pose_at(ti), trajectory_.at(Timestamp::from_ns(ti)), Timestamp::from_ns(ti), roi, rgba,
                                last ? &cov : nullptr);
           !st)
         return st;
+      raster_s += sr.elapsed_s();
       cv::accumulate(rgba, acc);
     }
     acc.convertTo(rgba, CV_8UC4, 1.0 / mb.samples);
   } else {
+    const Stopwatch sr;
     if (auto st = render_raw(T_world_cam, target, t, roi, rgba, &cov); !st) return st;
+    raster_s = sr.elapsed_s();
     if (mb.mode == MotionBlurMode::kKernel && exposure_ns > 0) {
       // Image motion of the ground point at the image centre over the exposure.
       const Pose3 T_start = camera_pose_at(t_ns - exposure_ns);
@@ -356,7 +361,10 @@ Status Simulator::render_frame(int64_t t_ns, const Pose3& T_world_cam, const Tar
     tt.visible_box_px = cv::Rect2d();
   }
   ++stats_.frames_rendered;
-  stats_.render_wall_s += sw.elapsed_s();
+  const double total_s = sw.elapsed_s();
+  stats_.render_wall_s += total_s;
+  stats_.raster_wall_s += raster_s;
+  stats_.effects_wall_s += total_s - raster_s;
   return ok_status();
 }
 

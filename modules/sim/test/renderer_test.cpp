@@ -76,6 +76,41 @@ TEST(Renderer, MarkerLandsOnTheProjectedPixel) {
   RecordProperty("worst_centroid_error_px", std::to_string(worst));
 }
 
+TEST(Renderer, GroundTexelLandsOnTheProjectedPixel) {
+  Scene s = make_scene(640, 360);
+  ASSERT_NE(s.renderer, nullptr);
+  // A black ground with one white 4x4-texel square (10 cm texels); its centre is texel (102, 62).
+  GroundTexture g;
+  g.macro_bgr = cv::Mat(256, 256, CV_8UC3, cv::Scalar::all(0));
+  g.macro_bgr(cv::Rect(100, 60, 4, 4)).setTo(cv::Scalar::all(255));
+  g.size_n_m = g.size_e_m = 25.6;
+  g.north_max_m = 12.8;
+  g.east_min_m = -12.8;
+  ASSERT_TRUE(s.renderer->set_ground(g).ok());
+  const Vec3 centre(12.8 - 6.2, -12.8 + 10.2, 0.0);
+  Lighting light;
+  light.sky_rgb = Vec3::Zero();
+  double worst = 0.0;
+  for (const Vec3& offset : {Vec3(1.0, -1.5, -10.0), Vec3(-2.0, 0.7, -6.0), Vec3(0.3, 2.2, -12.0)}) {
+    // Looking down (optical z = down), image x = east, rotated about the vertical by 0.4 rad.
+    const Mat3 R_world_cam = rotation_from_ypr(0.4, 0.0, 0.0) * (Mat3() << 0, -1, 0, 1, 0, 0, 0, 0, 1).finished();
+    const Pose3 T_world_cam(R_world_cam, centre + offset);
+    const auto expected = s.camera.project(T_world_cam.inverse() * centre);
+    ASSERT_TRUE(expected.has_value());
+    cv::Mat rgba;
+    ASSERT_TRUE(s.renderer->render(clip_from_world(s.camera, T_world_cam), {}, light, {}, rgba, nullptr).ok());
+    cv::Mat gray;
+    cv::cvtColor(rgba, gray, cv::COLOR_RGBA2GRAY);
+    const cv::Moments m = cv::moments(gray, false);
+    ASSERT_GT(m.m00, 0.0);
+    const Vec2 centroid(m.m10 / m.m00, m.m01 / m.m00);
+    const double err = (centroid - *expected).norm();
+    worst = std::max(worst, err);
+    EXPECT_LT(err, 0.5) << "square expected at " << expected->transpose() << ", rendered at " << centroid.transpose();
+  }
+  RecordProperty("worst_ground_centroid_error_px", std::to_string(worst));
+}
+
 TEST(Renderer, OccluderHidesTargetInCoverage) {
   Scene s = make_scene(320, 240);
   ASSERT_NE(s.renderer, nullptr);

@@ -13,6 +13,11 @@
 // PinholeCamera::project puts it. Two colour attachments: the image (RGBA8) and a coverage buffer (RG8):
 // R = target visible, G = target present if nothing occluded it. Targets are drawn first writing both,
 // then the rest of the scene writes only R, so an occluder in front clears R and keeps G.
+//
+// Ground: OpenGL draws only the objects (alpha 1) over the sky (alpha 0); the textured ground plane is
+// then filled in on the CPU wherever alpha is 0 and the ray meets it (src/ground_raster.hpp: the same
+// projection, mip-mapped bilinear sampling and light as the former OpenGL ground, at under half the
+// cost on llvmpipe). Objects never dip below z = 0, so they always hide the ground behind them.
 
 #include <Eigen/Core>
 #include <memory>
@@ -35,7 +40,8 @@ struct RendererParams {
 };
 
 // Ground plane z = 0 with a macro texture (row 0 = north edge, column 0 = west edge) modulated by a tiled
-// detail texture (mid-grey 128 = unchanged).
+// detail texture (mid-grey 128 = unchanged). Textures whose sides are not powers of two are resized up
+// to the next ones (bicubic) when set.
 struct GroundTexture {
   cv::Mat macro_bgr;           // CV_8UC3
   double north_max_m = 100.0;  // world north of the texture's top edge
@@ -43,7 +49,7 @@ struct GroundTexture {
   double size_n_m = 200.0;     // metres covered by its height
   double size_e_m = 200.0;     // metres covered by its width
   bool mirror = false;         // outside the texture: mirror (an image) or repeat (a tileable texture)
-  cv::Mat detail_bgr;          // CV_8UC3, tileable; empty = none (one texture fetch per pixel instead of two)
+  cv::Mat detail_bgr;          // CV_8UC3, tileable; empty = none (the detail is a second, scalar pass)
   double detail_tile_m = 2.0;  // metres per detail tile
   double extent_m = 500.0;     // the ground quad spans +-extent around the origin
 };
@@ -85,7 +91,8 @@ class Renderer {
   // Uploads a mesh and returns its id for DrawItem::mesh.
   Result<int> upload(const Mesh& mesh);
   Status set_ground(const GroundTexture& ground);
-  // Renders the ground and the items. The image is RGBA (CV_8UC4), top row first; `coverage` (optional)
+  // Renders the ground and the items. The image is RGBA (CV_8UC4), top row first, alpha 0 on the sky;
+  // `coverage` (optional)
   // counts target pixels inside target_roi_px (clipped to the image).
   Status render(const Eigen::Matrix4d& clip_from_world, const std::vector<DrawItem>& items, const Lighting& light,
                 const cv::Rect& target_roi_px, cv::Mat& rgba_out, TargetCoverage* coverage);

@@ -72,6 +72,8 @@ struct SimStats {
   int64_t frames_dropped = 0;
   int64_t frames_rendered = 0;
   double render_wall_s = 0.0;    // wall time in rendering and image effects (benchmarks only)
+  double raster_wall_s = 0.0;    // of which: OpenGL draw and read-back (supersampling: all its renders)
+  double effects_wall_s = 0.0;   // of which: motion blur, distortion remap, exposure and noise
 };
 
 class Simulator {
