@@ -22,6 +22,12 @@ skytrack_add_module(NAME sim
   PRIVATE_DEPS OpenGL::EGL OpenGL::OpenGL opencv_imgproc opencv_imgcodecs
 )
 
+# The fused noise pass (src/camera_sensor.cpp) is compiled for several instruction sets; without FMA
+# contraction they give the same bytes, and without errno its square roots vectorise.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/camera_sensor.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+endif()
+
 skytrack_add_test(NAME sim_vehicle_test
   SOURCES test/lti_test.cpp test/vehicle_test.cpp test/gimbal_test.cpp
   DEPS skytrack::sim)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 namespace skytrack::sim {
@@ -69,30 +70,81 @@ ImageNoise::ImageNoise(int width_px, int height_px, uint64_t seed) : seed_(seed)
   }
 }
 
+namespace {
+
+// The fused exposure-and-noise pass over one row of interleaved BGR bytes:
+//   e = min(255, rint(gain * in)),  out = clamp(rint(e + sqrt(var0 + var_per_dn * e) * z / kZScale), 0, 255)
+// in single precision. Every operation is an IEEE-exact one (mul, add, sqrt, round to nearest even by
+// the 1.5 * 2^23 trick) and the file is compiled without FMA contraction, so the AVX-512, AVX2 and SSE2
+// versions (and the scalar tail) give the same bytes: a seed gives the same frames on any x86-64.
+struct NoiseRow {
+  const uint8_t* in;
+  const int8_t* z;  // standard normal * kZScale
+  uint8_t* out;
+  int n;            // bytes
+  float gain, var0, var_per_dn, z_unit;
+};
+
+constexpr float kRoundMagic = 12582912.0f;  // 1.5 * 2^23: (x + m) - m = rint(x) for |x| < 2^22
+
+inline uint8_t noise_value(uint8_t in, int8_t z, float gain, float var0, float var_per_dn, float z_unit) {
+  float e = (static_cast<float>(in) * gain + kRoundMagic) - kRoundMagic;
+  e = e < 255.0f ? e : 255.0f;
+  const float s = __builtin_sqrtf(var0 + var_per_dn * e);
+  float o = (e + s * (static_cast<float>(z) * z_unit) + kRoundMagic) - kRoundMagic;
+  o = o < 0.0f ? 0.0f : o;
+  o = o > 255.0f ? 255.0f : o;
+  return static_cast<uint8_t>(static_cast<int>(o));
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+#define SKYTRACK_NOISE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+#endif
+#ifndef SKYTRACK_NOISE_CLONES
+#define SKYTRACK_NOISE_CLONES
+#endif
+
+// A plain loop: GCC's vectoriser widens the bytes, converts, takes the square roots and narrows again
+// for each instruction set (16 bytes at a time with AVX-512, 8 with AVX2 and SSE2).
+SKYTRACK_NOISE_CLONES void noise_row(const NoiseRow& r) {
+  const uint8_t* __restrict in = r.in;
+  const int8_t* __restrict z = r.z;
+  uint8_t* __restrict out = r.out;
+  const float gain = r.gain, var0 = r.var0, var_per_dn = r.var_per_dn, z_unit = r.z_unit;
+  const int n = r.n;
+  for (int i = 0; i < n; ++i) out[i] = noise_value(in[i], z[i], gain, var0, var_per_dn, z_unit);
+}
+
+}  // namespace
+
 void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index,
                        cv::Mat& bgr_out) {
   CV_Assert(rgba.type() == CV_8UC4);
   cv::cvtColor(rgba, bgr_, cv::COLOR_RGBA2BGR);
-  cv::Mat lut(1, 256, CV_8U);
-  for (int i = 0; i < 256; ++i) lut.at<uint8_t>(i) = cv::saturate_cast<uint8_t>(gain * i);
   if (noise.read_sigma_dn == 0.0 && noise.shot_gain_dn == 0.0) {
+    cv::Mat lut(1, 256, CV_8U);
+    for (int i = 0; i < 256; ++i) lut.at<uint8_t>(i) = cv::saturate_cast<uint8_t>(gain * i);
     cv::LUT(bgr_, lut, bgr_out);
     return;
   }
-  cv::LUT(bgr_, lut, exposed_);
-  // sigma * 64 per exposed level (int16).
-  cv::Mat sigma_lut(1, 256, CV_16S);
-  for (int i = 0; i < 256; ++i)
-    sigma_lut.at<int16_t>(i) = cv::saturate_cast<int16_t>(
-        64.0 * std::sqrt(noise.read_sigma_dn * noise.read_sigma_dn + noise.shot_gain_dn * i));
-  cv::LUT(exposed_, sigma_lut, sigma_);
   const uint64_t h = splitmix64(seed_ ^ splitmix64(frame_index + 0x51ED5EEDull));
   const cv::Mat& plane = planes_[h % kPlanes];
   const int ox = static_cast<int>((h >> 8) % (kSlack + 1)), oy = static_cast<int>((h >> 24) % (kSlack + 1));
   CV_Assert(plane.cols >= rgba.cols + ox && plane.rows >= rgba.rows + oy);
-  plane(cv::Rect(ox, oy, rgba.cols, rgba.rows)).convertTo(z16_, CV_16S);
-  cv::multiply(sigma_, z16_, n16_, 1.0 / (64.0 * kZScale), CV_16S);
-  cv::add(exposed_, n16_, bgr_out, cv::noArray(), CV_8U);
+  bgr_out.create(rgba.rows, rgba.cols, CV_8UC3);
+  NoiseRow r{nullptr, nullptr, nullptr, rgba.cols * 3,
+             static_cast<float>(gain),
+             static_cast<float>(noise.read_sigma_dn * noise.read_sigma_dn),
+             static_cast<float>(noise.shot_gain_dn),
+             static_cast<float>(1.0 / kZScale)};
+  for (int y = 0; y < rgba.rows; ++y) {
+    r.in = bgr_.ptr<uint8_t>(y);
+    r.z = plane.ptr<int8_t>(y + oy) + 3 * ox;
+    r.out = bgr_out.ptr<uint8_t>(y);
+    noise_row(r);
+  }
 }
 
 double mean_level(const cv::Mat& rgba) {

@@ -97,12 +97,13 @@ class FrameLink {
 // half a pixel. Normalised, odd size, anti-aliased along the segment.
 cv::Mat motion_blur_kernel(const Vec2& displacement_px);
 
-// Exposure and sensor noise: out = saturate(round(gain * in) + sigma(signal) * z), with
-// sigma^2 = read^2 + shot_gain * signal (signal = the exposed value) and z standard normal. z comes from
-// a bank of 4 noise planes drawn once from Rng(seed, "camera_noise"); each frame reads a window of one
-// plane chosen by a hash of (seed, frame index), so frames are reproducible one by one and their noise is
-// independent up to the 1/4356 chance that two frames pick the same window. Vectorised OpenCV
-// operations keep this well under a millisecond at 640x360. RGBA in, BGR out.
+// Exposure and sensor noise: out = saturate(round(e + sigma(e) * z)), e = saturate(round(gain * in)), with
+// sigma^2 = read^2 + shot_gain * e (the exposed signal) and z standard normal (quantised to 1/16, clipped
+// at +-7.9). z comes from a bank of 4 noise planes drawn once from Rng(seed, "camera_noise"); each frame
+// reads a window of one plane chosen by a hash of (seed, frame index), so frames are reproducible one by
+// one and their noise is independent up to the 1/4356 chance that two frames pick the same window.
+// One fused pass after the colour conversion (about 0.1 ms at 640x360 with AVX-512; the same bytes
+// with AVX2 or SSE2). RGBA in, BGR out.
 class ImageNoise {
  public:
   ImageNoise(int width_px, int height_px, uint64_t seed);
@@ -114,7 +115,7 @@ class ImageNoise {
   static constexpr double kZScale = 16.0;
   uint64_t seed_;
   std::vector<cv::Mat> planes_;  // CV_8SC3, z * 16
-  cv::Mat bgr_, exposed_, sigma_, z16_, n16_;
+  cv::Mat bgr_;
 };
 
 // Mean level of an RGBA image on a sparse grid (for auto exposure).
