@@ -57,6 +57,73 @@ cv::Mat motion_blur_kernel(const Vec2& displacement_px) {
   return k / cv::sum(k)[0];
 }
 
+namespace {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+// AVX-512 / AVX2 / SSE2 versions of the loops below, picked once at load time.
+#define SKYTRACK_SIM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+#endif
+#ifndef SKYTRACK_SIM_CLONES
+#define SKYTRACK_SIM_CLONES
+#endif
+
+// acc[i] += (src[i] * w) >> 8: the tap's share in 1/256 DN, truncated (pmulhuw on the byte shifted up by
+// 8 bits), so that 16-bit lanes hold the sum.
+SKYTRACK_SIM_CLONES void accumulate_tap(const uint8_t* __restrict src, uint16_t w, uint16_t* __restrict acc, int n) {
+  for (int i = 0; i < n; ++i)
+    acc[i] = static_cast<uint16_t>(acc[i] + ((static_cast<uint32_t>(src[i]) << 8) * w >> 16));
+}
+
+// out[i] = acc[i] / 256, then acc[i] = the rounding constant for the next row.
+SKYTRACK_SIM_CLONES void narrow_row(uint16_t* __restrict acc, uint8_t* __restrict out, int n, uint16_t init) {
+  for (int i = 0; i < n; ++i) {
+    out[i] = static_cast<uint8_t>(acc[i] >> 8);
+    acc[i] = init;
+  }
+}
+
+}  // namespace
+
+void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out) {
+  CV_Assert(in.depth() == CV_8U && kernel.type() == CV_32F && kernel.rows % 2 == 1 && kernel.cols % 2 == 1);
+  CV_Assert(in.data != out.data);
+  const int ax = kernel.cols / 2, ay = kernel.rows / 2, cn = in.channels();
+  // Taps in 1/65536; the rounding error goes to the largest so that they sum to exactly 65536.
+  taps_.clear();
+  int64_t sum = 0;
+  std::size_t largest = 0;
+  for (int j = 0; j < kernel.rows; ++j)
+    for (int i = 0; i < kernel.cols; ++i) {
+      const auto w = static_cast<int64_t>(std::lround(static_cast<double>(kernel.at<float>(j, i)) * 65536.0));
+      if (w <= 0) continue;
+      if (!taps_.empty() && w > taps_[largest].w) largest = taps_.size();
+      taps_.push_back({i - ax, j - ay, static_cast<uint32_t>(w)});
+      sum += w;
+    }
+  CV_Assert(!taps_.empty());
+  taps_[largest].w = static_cast<uint32_t>(static_cast<int64_t>(taps_[largest].w) + (65536 - sum));
+  cv::copyMakeBorder(in, padded_, ay, ay, ax, ax, cv::BORDER_REPLICATE);
+  if (taps_.size() == 1) {  // all the weight on one tap: a shift
+    padded_(cv::Rect(ax + taps_[0].dx, ay + taps_[0].dy, in.cols, in.rows)).copyTo(out);
+    return;
+  }
+  // Each of the n taps (weights now < 65536) truncates at most 1/256 DN, so the sum of the shares is
+  // within n/256 DN below the exact one: half of that is added back with the rounding. The accumulator
+  // stays below 255 * 256 + 128 + 127 < 65536, and a flat image stays flat for n <= 256 taps.
+  const auto init = static_cast<uint16_t>(128 + std::min<std::size_t>(taps_.size() / 2, 127));
+  out.create(in.size(), in.type());
+  const int n = in.cols * cn;
+  acc_.assign(static_cast<std::size_t>(n), init);
+  for (int y = 0; y < in.rows; ++y) {
+    for (const Tap& t : taps_)
+      accumulate_tap(padded_.ptr<uint8_t>(y + ay + t.dy) + static_cast<std::ptrdiff_t>(ax + t.dx) * cn,
+                     static_cast<uint16_t>(t.w), acc_.data(), n);
+    narrow_row(acc_.data(), out.ptr<uint8_t>(y), n, init);
+  }
+}
+
 ImageNoise::ImageNoise(int width_px, int height_px, uint64_t seed) : seed_(seed) {
   Rng rng(seed, "camera_noise");
   for (int p = 0; p < kPlanes; ++p) {
@@ -97,18 +164,9 @@ inline uint8_t noise_value(uint8_t in, int8_t z, float gain, float var0, float v
   return static_cast<uint8_t>(static_cast<int>(o));
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
-#define SKYTRACK_NOISE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-#endif
-#ifndef SKYTRACK_NOISE_CLONES
-#define SKYTRACK_NOISE_CLONES
-#endif
-
 // A plain loop: GCC's vectoriser widens the bytes, converts, takes the square roots and narrows again
 // for each instruction set (16 bytes at a time with AVX-512, 8 with AVX2 and SSE2).
-SKYTRACK_NOISE_CLONES void noise_row(const NoiseRow& r) {
+SKYTRACK_SIM_CLONES void noise_row(const NoiseRow& r) {
   const uint8_t* __restrict in = r.in;
   const int8_t* __restrict z = r.z;
   uint8_t* __restrict out = r.out;

@@ -309,7 +309,7 @@ Status Simulator::render_frame(int64_t t_ns, const Pose3& T_world_cam, const Tar
         const Vec2 disp = Vec2(k.cx_px, k.cy_px) - start;
         const cv::Mat kernel = motion_blur_kernel(disp);
         if (kernel.total() > 1) {
-          cv::filter2D(rgba, scratch_blur_, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+          blur_.apply(rgba, kernel, scratch_blur_);
           std::swap(rgba, scratch_blur_);
         }
       }

@@ -62,6 +62,24 @@ TEST(MotionBlur, KernelIsNormalisedAndAlongTheMotion) {
   EXPECT_LT(off_row, 1e-6);  // horizontal motion: a horizontal kernel
 }
 
+TEST(MotionBlur, FilterMatchesTheKernelConvolution) {
+  cv::Mat img(37, 53, CV_8UC4);
+  cv::randu(img, 0, 256);
+  MotionBlurFilter filter;
+  for (const Vec2& d : {Vec2(0.8, 0.1), Vec2(-2.5, 1.5), Vec2(0.3, -7.0), Vec2(12.0, 5.0)}) {
+    const cv::Mat k = motion_blur_kernel(d);
+    cv::Mat expect, got;
+    cv::filter2D(img, expect, -1, k, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+    filter.apply(img, k, got);
+    EXPECT_LE(cv::norm(expect, got, cv::NORM_INF), 1.0) << d.transpose();
+  }
+  // A flat image stays flat (the fixed-point weights sum to one).
+  const cv::Mat flat(20, 30, CV_8UC3, cv::Scalar(255, 7, 128));
+  cv::Mat got;
+  filter.apply(flat, motion_blur_kernel(Vec2(3.3, 1.1)), got);
+  EXPECT_EQ(cv::norm(flat, got, cv::NORM_INF), 0.0);
+}
+
 TEST(FrameLink, DropsInBurstsWithTheConfiguredRate) {
   FrameFaultParams p;
   p.drop_probability = 0.1;

@@ -97,6 +97,24 @@ class FrameLink {
 // half a pixel. Normalised, odd size, anti-aliased along the segment.
 cv::Mat motion_blur_kernel(const Vec2& displacement_px);
 
+// Correlates an 8-bit image (any channel count) with a motion_blur_kernel() and replicated borders, as
+// cv::filter2D(in, out, -1, kernel, centre anchor, 0, BORDER_REPLICATE) does, within 1 DN of it: fixed
+// point (weights in 1/65536 summing to exactly 1, sums in 1/256 DN) over the kernel's non-zero taps
+// only. `out` must not be `in`.
+class MotionBlurFilter {
+ public:
+  void apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out);
+
+ private:
+  struct Tap {
+    int dx, dy;   // offset of the source pixel from the output pixel
+    uint32_t w;   // weight * 65536
+  };
+  std::vector<Tap> taps_;
+  std::vector<uint16_t> acc_;  // one row, in 1/256 DN
+  cv::Mat padded_;
+};
+
 // Exposure and sensor noise: out = saturate(round(e + sigma(e) * z)), e = saturate(round(gain * in)), with
 // sigma^2 = read^2 + shot_gain * e (the exposed signal) and z standard normal (quantised to 1/16, clipped
 // at +-7.9). z comes from a bank of 4 noise planes drawn once from Rng(seed, "camera_noise"); each frame

@@ -142,6 +142,7 @@ class Simulator {
   std::deque<std::pair<int64_t, SimFrame>> in_flight_;  // (delivery time, frame)
   std::deque<PoseSample> pose_history_;
   SimStats stats_;
+  MotionBlurFilter blur_;
   cv::Mat scratch_rgba_, scratch_blur_;
 };
 
