@@ -73,6 +73,13 @@ void BM_DefaultScenarioNoBlurNoNoise(benchmark::State& state) {
 }
 BENCHMARK(BM_DefaultScenarioNoBlurNoNoise)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+void BM_DefaultScenarioWithDetail(benchmark::State& state) {
+  Scenario sc;
+  sc.world.ground.detail_strength = 0.5;
+  run(state, sc);
+}
+BENCHMARK(BM_DefaultScenarioWithDetail)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 void BM_DefaultScenarioNoRender(benchmark::State& state) {
   Scenario sc;
   sc.camera.render = false;

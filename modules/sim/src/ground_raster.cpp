@@ -11,6 +11,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 namespace skytrack::sim::detail {
 
@@ -38,32 +41,43 @@ int log2_exact(int p) {
   return k;
 }
 
-// Fixed-point position (7 fractional bits, already wrapped into a padded level) -> texel index and weights.
-// Bilinear RGBA8: out = lerp_x(lerp_y(t00, t01), lerp_y(t10, t11)) * light, saturated.
-inline uint32_t bilinear(const uint32_t* t, int stride, int32_t fxy, int light_q9) {
+// One ground pixel from its texel index and 7-bit fractions (fxy = fx | fy << 16, already wrapped into a
+// padded level): bilinear RGBA8, h = lerp_x(lerp_y(t00, t01), lerp_y(t10, t11)) with each lerp
+// a + floor((b - a) f / 128), then lit: min(255, floor(h * light_q9 / 512)), or with the detail texel
+// d: min(255, floor(h * d * light_q9 / 65536)) (d = 128 leaves h as it is). Alpha 255.
+// The portable version is what every vectorised one must reproduce exactly (tested).
+inline uint32_t shade_portable(const uint32_t* t, int stride, int32_t fxy, int light_q9, const uint32_t* d) {
   const int fx = fxy & 0x7F, fy = fxy >> 16;
+  uint32_t out = 0xFF000000u;
+  for (int c = 0; c < 3; ++c) {
+    auto ch = [&](uint32_t p) { return static_cast<int>((p >> (8 * c)) & 0xFF); };
+    const int l = ch(t[0]) + (((ch(t[stride]) - ch(t[0])) * fy) >> 7);
+    const int r = ch(t[1]) + (((ch(t[stride + 1]) - ch(t[1])) * fy) >> 7);
+    const auto h = static_cast<uint32_t>(l + (((r - l) * fx) >> 7));
+    const auto q = static_cast<uint32_t>(light_q9);
+    const uint32_t lit = d != nullptr ? (h * static_cast<uint32_t>(ch(*d)) * q) >> 16 : ((h << 7) * q) >> 16;
+    out |= std::min(255u, lit) << (8 * c);
+  }
+  return out;
+}
+
 #if defined(__SSE2__)
+inline uint32_t shade_sse2(const uint32_t* t, int stride, int32_t fxy, int light_q9, const uint32_t* d) {
+  const int fx = fxy & 0x7F, fy = fxy >> 16;
   const __m128i zero = _mm_setzero_si128();
   const __m128i top = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(t)), zero);
   const __m128i bot = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(t + stride)), zero);
   const __m128i v = _mm_add_epi16(top, _mm_srai_epi16(_mm_mullo_epi16(_mm_sub_epi16(bot, top), _mm_set1_epi16(static_cast<int16_t>(fy))), 7));
   const __m128i right = _mm_srli_si128(v, 8);
   const __m128i h = _mm_add_epi16(v, _mm_srai_epi16(_mm_mullo_epi16(_mm_sub_epi16(right, v), _mm_set1_epi16(static_cast<int16_t>(fx))), 7));
-  // h * light: (h << 7) * light_q9 >> 16.
-  const __m128i lit = _mm_mulhi_epu16(_mm_slli_epi16(h, 7), _mm_set1_epi16(static_cast<int16_t>(light_q9)));
-  return static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(lit, lit))) | 0xFF000000u;
-#else
-  uint32_t out = 0xFF000000u;
-  for (int c = 0; c < 3; ++c) {
-    auto ch = [&](uint32_t p) { return static_cast<int>((p >> (8 * c)) & 0xFF); };
-    const int l = ch(t[0]) + (((ch(t[stride]) - ch(t[0])) * fy) >> 7);
-    const int r = ch(t[1]) + (((ch(t[stride + 1]) - ch(t[1])) * fy) >> 7);
-    const int h = l + (((r - l) * fx) >> 7);
-    out |= static_cast<uint32_t>(std::min(255, ((h << 7) * light_q9) >> 16)) << (8 * c);
-  }
-  return out;
-#endif
+  // h * light: (h << 7) * light_q9 >> 16; with detail (h * d) * light_q9 >> 16 (h * d < 2^16).
+  const __m128i hd = d != nullptr ? _mm_mullo_epi16(h, _mm_unpacklo_epi8(_mm_cvtsi32_si128(static_cast<int>(*d)), zero)) : _mm_slli_epi16(h, 7);
+  const __m128i lit = _mm_mulhi_epu16(hd, _mm_set1_epi16(static_cast<int16_t>(light_q9)));
+  // min(lit, 255) as unsigned (packus alone would read values above 32767 as negative).
+  const __m128i lit8 = _mm_sub_epi16(lit, _mm_subs_epu16(lit, _mm_set1_epi16(255)));
+  return static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(lit8, lit8))) | 0xFF000000u;
 }
+#endif
 
 }  // namespace
 
@@ -117,24 +131,25 @@ GroundRaster::GroundRaster(const GroundTexture& g)
 
 namespace {
 
-// Everything one row of the macro pass needs (plain values: the function below is compiled once per
+// Everything one row of the coordinate pass needs (plain values: the function below is compiled once per
 // instruction set and must call nothing that is not inlined or local to this file).
 struct RowJob {
   float g0, g1, g2, zr;                    // g and z_ndc at u = 0 of this row
   float h00, h01, h10, h11, h20, h21, zs;  // their steps along u (and the v steps of g for derivatives)
   float sx, sy, ex0, ny0, ext, offx, offy;
   float fw0, fh0;
-  int w0, h0, stride, max_level, mirror, light_q9, width;
-  const uint32_t* tex;
-  uint32_t* row;
+  int w0, h0, stride, max_level, mirror, width;
+  // Detail texture (used when didx != nullptr).
+  float dscale, doff, drho;
+  int dw0, dh0, dstride, dmax_level;
   int32_t* idx;
   int32_t* fxy;
-  float *nn, *ee, *rr;
+  int32_t* didx;
 };
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
 #if __has_attribute(target_clones)
-// AVX-512 / AVX2 / SSE2 versions, picked once at load time: 0.8 / 1.1 / 2.7 ms a 640x360 frame here.
+// AVX-512 / AVX2 / SSE2 versions, picked once at load time.
 #define SKYTRACK_GROUND_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #endif
 #endif
@@ -142,20 +157,20 @@ struct RowJob {
 #define SKYTRACK_GROUND_CLONES
 #endif
 
-SKYTRACK_GROUND_CLONES void macro_row(const RowJob& j) {
+// Eight pixels at a time (GCC/Clang vector extensions): ground point, mip level, wrapped fixed-point
+// texel position (idx = -1 where the ray misses the ground quad), and the detail texel.
+SKYTRACK_GROUND_CLONES void coordinate_row(const RowJob& j) {
   int32_t* __restrict idx = j.idx;
   int32_t* __restrict fxy = j.fxy;
-  float* __restrict nn = j.nn;
-  float* __restrict ee = j.ee;
-  float* __restrict rr = j.rr;
+  int32_t* __restrict didx = j.didx;
   const float g0 = j.g0, g1 = j.g1, g2 = j.g2, zr = j.zr, zs = j.zs;
   const float h00 = j.h00, h01 = j.h01, h10 = j.h10, h11 = j.h11, h20 = j.h20, h21 = j.h21;
   const float sx = j.sx, sy = j.sy, ex0 = j.ex0, ny0 = j.ny0, ext = j.ext, offx = j.offx, offy = j.offy;
   const float fw0 = j.fw0, fh0 = j.fh0;
   const int w0 = j.w0, h0 = j.h0, stride = j.stride, max_level = j.max_level, mirror = j.mirror;
+  const float dscale = j.dscale, doff = j.doff, drho = j.drho;
+  const int dw0 = j.dw0, dh0 = j.dh0, dstride = j.dstride, dmax_level = j.dmax_level;
   const int W = j.width;
-  // Pass 1, eight pixels at a time (GCC/Clang vector extensions): ground point, mip level, wrapped
-  // fixed-point texel position.
   for (int u0 = 0; u0 < W; u0 += kLanes) {
     const f8 fu = kLane + static_cast<float>(u0);
     const f8 w = g2 + fu * h20;
@@ -195,24 +210,118 @@ SKYTRACK_GROUND_CLONES void macro_row(const RowJob& j) {
     const i8 f = (rx & 0x7F) | ((ry & 0x7F) << 16);
     std::memcpy(idx + u0, &id, sizeof id);
     std::memcpy(fxy + u0, &f, sizeof f);
-    std::memcpy(nn + u0, &n, sizeof n);
-    std::memcpy(ee + u0, &e, sizeof e);
-    std::memcpy(rr + u0, &rho2, sizeof rho2);
-  }
-  // Pass 2: the bilinear fetch, lit.
-  for (int u = 0; u < W; ++u) {
-    if (idx[u] < 0) continue;
-    if ((j.row[u] >> 24) != 0) {  // an object (alpha 1) in front of the ground
-      idx[u] = -1;
-      continue;
-    }
-    j.row[u] = bilinear(j.tex + idx[u], stride, fxy[u], j.light_q9);
+    if (didx == nullptr) continue;
+    // Detail: nearest texel of the nearest level (repeat wrap), its level from the same footprint.
+    const f8 drho2x2 = rho2x2 * drho;
+    SKYTRACK_BITCAST(i8, drho_bits, drho2x2);
+    i8 dL = ((((drho_bits >> 23) & 0xFF) - 127) >> 1);
+    dL = dL < 0 ? 0 : dL;
+    dL = dL > dmax_level ? dmax_level : dL;
+    const i8 dscale_bits = (127 - dL) << 23;
+    SKYTRACK_BITCAST(f8, dlevel_scale, dscale_bits);
+    const i8 dwl = dw0 >> dL, dhl = dh0 >> dL;
+    const f8 dxf = (e * dscale + doff) * dlevel_scale, dyf = (-n * dscale + doff) * dlevel_scale;
+    const i8 dx = __builtin_convertvector(valid ? dxf : 0.0f, i8) & (dwl - 1);
+    const i8 dy = __builtin_convertvector(valid ? dyf : 0.0f, i8) & (dhl - 1);
+    const i8 dox = dL == 0 ? 1 : dw0 + 3, doy = dL == 0 ? 1 : dh0 - 2 * dhl + 2 * dL - 1;
+    const i8 did = valid ? (doy + dy) * dstride + dox + dx : -1;
+    std::memcpy(didx + u0, &did, sizeof did);
   }
 }
 
+// Everything one row of the shading pass needs.
+struct ShadeJob {
+  const uint32_t* tex;
+  const uint32_t* dtex;  // nullptr: no detail
+  int stride, light_q9, width;
+  const int32_t* idx;
+  const int32_t* fxy;
+  const int32_t* didx;
+  uint32_t* row;
+};
+
+// Shades pixel u if the ground shows there (the ray meets the quad and no object is in front).
+template <bool kSse2>
+inline void shade_pixel(const ShadeJob& j, int u) {
+  if (j.idx[u] < 0 || (j.row[u] >> 24) != 0) return;  // alpha 1: an object in front of the ground
+  const uint32_t* d = j.dtex != nullptr ? j.dtex + j.didx[u] : nullptr;
+#if defined(__SSE2__)
+  if constexpr (kSse2) {
+    j.row[u] = shade_sse2(j.tex + j.idx[u], j.stride, j.fxy[u], j.light_q9, d);
+    return;
+  }
+#endif
+  j.row[u] = shade_portable(j.tex + j.idx[u], j.stride, j.fxy[u], j.light_q9, d);
+}
+
+template <bool kSse2>
+void shade_row_scalar(const ShadeJob& j) {
+  for (int u = 0; u < j.width; ++u) shade_pixel<kSse2>(j, u);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SKYTRACK_GROUND_AVX2 1
+// Eight pixels at a time with AVX2 gathers. The bilinear lerps run on two 16-bit fields per 32-bit lane
+// (R and B, then G and A): a (128 - f) + b f <= 255 * 128 fits a field, and a + floor((b - a) f / 128) =
+// floor((a (128 - f) + b f) / 128), so this gives shade_portable's bytes.
+__attribute__((target("avx2"))) void shade_row_avx2(const ShadeJob& j) {
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256i none = _mm256_set1_epi32(-1);
+  const __m256i fields = _mm256_set1_epi32(0x00FF00FF);
+  const __m256i c128 = _mm256_set1_epi16(128);
+  const __m256i c255 = _mm256_set1_epi16(255);
+  const __m256i light = _mm256_set1_epi16(static_cast<int16_t>(j.light_q9));
+  const __m256i alpha = _mm256_set1_epi32(static_cast<int>(0xFF000000u));
+  const int* t00p = reinterpret_cast<const int*>(j.tex);
+  const int* t01p = t00p + 1;
+  const int* t10p = t00p + j.stride;
+  const int* t11p = t10p + 1;
+  const int* dp = reinterpret_cast<const int*>(j.dtex);
+// (Macros, not lambdas: a lambda would not inherit the AVX2 target.)
+#define SKYTRACK_LERP16(a, b, g, f) _mm256_srli_epi16(_mm256_add_epi16(_mm256_mullo_epi16(a, g), _mm256_mullo_epi16(b, f)), 7)
+#define SKYTRACK_FIELDS(t, shift) _mm256_and_si256(_mm256_srli_epi32(t, shift), fields)
+#define SKYTRACK_FIELD_LERP(shift)                                                                               \
+  SKYTRACK_LERP16(SKYTRACK_LERP16(SKYTRACK_FIELDS(t00, shift), SKYTRACK_FIELDS(t10, shift), gy2, fy2),          \
+                  SKYTRACK_LERP16(SKYTRACK_FIELDS(t01, shift), SKYTRACK_FIELDS(t11, shift), gy2, fy2), gx2, fx2)
+  int u = 0;
+  for (; u + 8 <= j.width; u += 8) {
+    const __m256i id = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.idx + u));
+    const __m256i px = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.row + u));
+    const __m256i m = _mm256_and_si256(_mm256_cmpgt_epi32(id, none), _mm256_cmpeq_epi32(_mm256_srli_epi32(px, 24), zero));
+    if (_mm256_testz_si256(m, m)) continue;
+    const __m256i t00 = _mm256_mask_i32gather_epi32(zero, t00p, id, m, 4);
+    const __m256i t01 = _mm256_mask_i32gather_epi32(zero, t01p, id, m, 4);
+    const __m256i t10 = _mm256_mask_i32gather_epi32(zero, t10p, id, m, 4);
+    const __m256i t11 = _mm256_mask_i32gather_epi32(zero, t11p, id, m, 4);
+    const __m256i f = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.fxy + u));
+    const __m256i fx = _mm256_and_si256(f, _mm256_set1_epi32(0x7F)), fy = _mm256_srli_epi32(f, 16);
+    const __m256i fx2 = _mm256_or_si256(fx, _mm256_slli_epi32(fx, 16)), fy2 = _mm256_or_si256(fy, _mm256_slli_epi32(fy, 16));
+    const __m256i gx2 = _mm256_sub_epi16(c128, fx2), gy2 = _mm256_sub_epi16(c128, fy2);
+    __m256i rb = SKYTRACK_FIELD_LERP(0), ga = SKYTRACK_FIELD_LERP(8);
+    if (dp != nullptr) {
+      const __m256i did = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.didx + u));
+      const __m256i d = _mm256_mask_i32gather_epi32(zero, dp, did, m, 4);
+      rb = _mm256_mullo_epi16(rb, _mm256_and_si256(d, fields));
+      ga = _mm256_mullo_epi16(ga, _mm256_and_si256(_mm256_srli_epi32(d, 8), fields));
+    } else {
+      rb = _mm256_slli_epi16(rb, 7);
+      ga = _mm256_slli_epi16(ga, 7);
+    }
+    rb = _mm256_min_epu16(_mm256_mulhi_epu16(rb, light), c255);
+    ga = _mm256_min_epu16(_mm256_mulhi_epu16(ga, light), c255);
+    const __m256i out = _mm256_or_si256(_mm256_or_si256(rb, _mm256_slli_epi32(ga, 8)), alpha);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.row + u), _mm256_blendv_epi8(px, out, m));
+  }
+  for (; u < j.width; ++u) shade_pixel<true>(j, u);
+}
+#undef SKYTRACK_FIELD_LERP
+#undef SKYTRACK_FIELDS
+#undef SKYTRACK_LERP16
+#endif
+
 }  // namespace
 
-void GroundRaster::draw(const Eigen::Matrix4d& M, float light, cv::Mat& rgba) const {
+void GroundRaster::draw(const Eigen::Matrix4d& M, float light, cv::Mat& rgba, ShadePath path) const {
   if (macro_.empty()) return;
   CV_Assert(rgba.type() == CV_8UC4);
   const int W = rgba.cols, H = rgba.rows;
@@ -230,63 +339,69 @@ void GroundRaster::draw(const Eigen::Matrix4d& M, float light, cv::Mat& rgba) co
   const Eigen::RowVector3d z_row = Eigen::RowVector3d(M(2, 0), M(2, 1), M(2, 3)) * Hi;
 
   const float sx = static_cast<float>(texel_per_m_e_), sy = static_cast<float>(texel_per_m_n_);
-  const float ex0 = static_cast<float>(east_min_m_), ny0 = static_cast<float>(north_max_m_);
-  const float ext = static_cast<float>(extent_m_);
-  const float h00 = static_cast<float>(Hi(0, 0)), h01 = static_cast<float>(Hi(0, 1));
-  const float h10 = static_cast<float>(Hi(1, 0)), h11 = static_cast<float>(Hi(1, 1));
-  const float h20 = static_cast<float>(Hi(2, 0)), h21 = static_cast<float>(Hi(2, 1));
-  const float zs = static_cast<float>(z_row(0));
-  const int max_level = macro_.levels - 1;
-  const int w0 = macro_.w0, h0 = macro_.h0, stride = macro_.stride;
-  const float fw0 = static_cast<float>(w0), fh0 = static_cast<float>(h0);
-  const bool mirror = macro_.mirror;
-  const float offx = offset_x_, offy = offset_y_;
-  const int light_q9 = std::clamp(static_cast<int>(std::lround(light * 512.0f)), 0, 65535);
   const bool has_detail = !detail_.empty();
+  const float dscale = static_cast<float>(detail_texel_per_m_);
   const auto padded = static_cast<std::size_t>((W + kLanes - 1) / kLanes * kLanes);
   idx_.resize(padded);
   fxy_.resize(padded);
-  n_.resize(padded);
-  e_.resize(padded);
-  rho2_.resize(padded);
-  int32_t* __restrict idx = idx_.data();
-  int32_t* __restrict fxy = fxy_.data();
-  float* __restrict nn = n_.data();
-  float* __restrict ee = e_.data();
-  float* __restrict rr = rho2_.data();
-  const uint32_t* tex = macro_.texels.data();
+  didx_.resize(has_detail ? padded : 0);
+  RowJob j{};
+  j.h00 = static_cast<float>(Hi(0, 0));
+  j.h01 = static_cast<float>(Hi(0, 1));
+  j.h10 = static_cast<float>(Hi(1, 0));
+  j.h11 = static_cast<float>(Hi(1, 1));
+  j.h20 = static_cast<float>(Hi(2, 0));
+  j.h21 = static_cast<float>(Hi(2, 1));
+  j.zs = static_cast<float>(z_row(0));
+  j.sx = sx;
+  j.sy = sy;
+  j.ex0 = static_cast<float>(east_min_m_);
+  j.ny0 = static_cast<float>(north_max_m_);
+  j.ext = static_cast<float>(extent_m_);
+  j.offx = offset_x_;
+  j.offy = offset_y_;
+  j.fw0 = static_cast<float>(macro_.w0);
+  j.fh0 = static_cast<float>(macro_.h0);
+  j.w0 = macro_.w0;
+  j.h0 = macro_.h0;
+  j.stride = macro_.stride;
+  j.max_level = macro_.levels - 1;
+  j.mirror = macro_.mirror ? 1 : 0;
+  j.width = W;
+  if (has_detail) {
+    j.dscale = dscale;
+    j.doff = detail_offset_;
+    j.drho = dscale * dscale / std::max(sx * sx, sy * sy);
+    j.dw0 = detail_.w0;
+    j.dh0 = detail_.h0;
+    j.dstride = detail_.stride;
+    j.dmax_level = detail_.levels - 1;
+  }
+  j.idx = idx_.data();
+  j.fxy = fxy_.data();
+  j.didx = has_detail ? didx_.data() : nullptr;
+  ShadeJob s{macro_.texels.data(), has_detail ? detail_.texels.data() : nullptr, macro_.stride,
+             std::clamp(static_cast<int>(std::lround(light * 512.0f)), 0, 65535), W, idx_.data(), fxy_.data(),
+             has_detail ? didx_.data() : nullptr, nullptr};
+  void (*shade)(const ShadeJob&) = &shade_row_scalar<false>;
+  if (path == ShadePath::kBest) {
+#if defined(SKYTRACK_GROUND_AVX2)
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    shade = avx2 ? &shade_row_avx2 : &shade_row_scalar<true>;
+#else
+    shade = &shade_row_scalar<true>;
+#endif
+  }
 
   for (int v = 0; v < H; ++v) {
-    uint32_t* __restrict row = reinterpret_cast<uint32_t*>(rgba.ptr(v));
     const double vv = v;
-    const float g0 = static_cast<float>(Hi(0, 1) * vv + Hi(0, 2)), g1 = static_cast<float>(Hi(1, 1) * vv + Hi(1, 2));
-    const float g2 = static_cast<float>(Hi(2, 1) * vv + Hi(2, 2));
-    const float zr = static_cast<float>(z_row(1) * vv + z_row(2));
-    RowJob j{g0, g1, g2, zr, h00, h01, h10, h11, h20, h21, zs, sx, sy, ex0, ny0, ext, offx, offy, fw0, fh0,
-             w0, h0, stride, max_level, mirror ? 1 : 0, has_detail ? 512 : light_q9, W, tex, row, idx, fxy, nn, ee, rr};
-    macro_row(j);
-    if (!has_detail) continue;
-    // Optional detail: nearest texel of the nearest level, out = macro * 2 * detail * light.
-    const float dscale = static_cast<float>(detail_texel_per_m_);
-    const float drho = dscale * dscale / std::max(sx * sx, sy * sy);
-    for (int u = 0; u < W; ++u) {
-      if (idx[u] < 0) continue;
-      const int k = static_cast<int>((std::bit_cast<uint32_t>(2.0f * rr[u] * drho) >> 23) & 0xFF) - 127;
-      const int L = std::clamp(k >> 1, 0, detail_.levels - 1);
-      const float scale = std::bit_cast<float>(static_cast<uint32_t>(127 - L) << 23);
-      const int wl = detail_.w0 >> L, hl = detail_.h0 >> L;
-      const int x = static_cast<int>((ee[u] * dscale + detail_offset_) * scale) & (wl - 1);
-      const int y = static_cast<int>((-nn[u] * dscale + detail_offset_) * scale) & (hl - 1);
-      const uint32_t d = detail_.texels[detail_.origin(L) + static_cast<std::size_t>(y) * detail_.stride + x];
-      uint32_t out = 0xFF000000u;
-      for (int c = 0; c < 3; ++c) {
-        const uint32_t m = (row[u] >> (8 * c)) & 0xFF, dc = (d >> (8 * c)) & 0xFF;
-        // m * dc * 2 / 255 * light_q9 / 512, rounded (fits 32 bits for light < 16).
-        const uint32_t lit = (m * dc * 2 * static_cast<uint32_t>(light_q9) + 65280u) / 130560u;
-        out |= std::min<uint32_t>(255u, lit) << (8 * c);
-      }
-      row[u] = out;
-    }
+    j.g0 = static_cast<float>(Hi(0, 1) * vv + Hi(0, 2));
+    j.g1 = static_cast<float>(Hi(1, 1) * vv + Hi(1, 2));
+    j.g2 = static_cast<float>(Hi(2, 1) * vv + Hi(2, 2));
+    j.zr = static_cast<float>(z_row(1) * vv + z_row(2));
+    coordinate_row(j);
+    s.row = reinterpret_cast<uint32_t*>(rgba.ptr(v));
+    shade(s);
   }
 }
 

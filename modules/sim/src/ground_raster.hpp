@@ -9,7 +9,7 @@
 // chain (glGenerateMipmap), with the level chosen per pixel from the exact derivatives of the
 // homography (OpenGL 4.5 core spec, section 8.14.1, eq. 8.7 with rho = max of the two derivative
 // lengths), repeat or mirrored-repeat wrap (section 8.14.2), then times the light; the optional detail
-// texture is sampled nearest-texel of the nearest level and modulates by 2 * detail (mid-grey = 1).
+// texture is sampled nearest-texel of the nearest level and modulates by detail / 128 (mid-grey = 1).
 // Depth range and extent: a pixel shows ground only where OpenGL would have drawn the ground quad, i.e.
 // the ray meets z = 0 in front of the camera, between the near and far planes, inside +-extent.
 
@@ -31,7 +31,10 @@ class GroundRaster {
   // Writes the lit ground into every pixel of `rgba` (CV_8UC4, RGBA, row 0 = top) whose alpha is 0 and
   // whose ray meets the ground quad; other pixels are left as they are. clip_from_world is the matrix
   // given to OpenGL (pixel (u, v) is at window (u + 0.5, v + 0.5)).
-  void draw(const Eigen::Matrix4d& clip_from_world, float light, cv::Mat& rgba) const;
+  // `path` picks the shading code: the fastest this CPU runs (AVX2 gathers, else SSE2), or the portable
+  // C++ that other architectures compile (the same bytes; a test compares them).
+  enum class ShadePath { kBest, kPortable };
+  void draw(const Eigen::Matrix4d& clip_from_world, float light, cv::Mat& rgba, ShadePath path = ShadePath::kBest) const;
 
  private:
   // Mip chain of a power-of-two texture in one image: level 0 at the left, levels 1.. stacked to its
@@ -58,8 +61,7 @@ class GroundRaster {
   double extent_m_ = 0;
   float offset_x_ = 0, offset_y_ = 0;  // whole level-0 periods added so that texel coordinates are positive
   float detail_offset_ = 0;
-  mutable std::vector<int32_t> idx_, fxy_;  // per-row scratch
-  mutable std::vector<float> n_, e_, rho2_;
+  mutable std::vector<int32_t> idx_, fxy_, didx_;  // per-row scratch
 };
 
 }  // namespace skytrack::sim::detail

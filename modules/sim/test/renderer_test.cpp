@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "../src/ground_raster.hpp"
 #include "skytrack/core/camera.hpp"
 
 namespace skytrack::sim {
@@ -109,6 +110,52 @@ TEST(Renderer, GroundTexelLandsOnTheProjectedPixel) {
     EXPECT_LT(err, 0.5) << "square expected at " << expected->transpose() << ", rendered at " << centroid.transpose();
   }
   RecordProperty("worst_ground_centroid_error_px", std::to_string(worst));
+}
+
+// The CPU ground's shading code: what this CPU runs (AVX2 gathers or SSE2) gives the bytes of the
+// portable C++ that other architectures compile, with and without the detail texture, over mip levels,
+// both wrap modes, saturating light, object pixels (alpha 255) left alone and a width that is not a
+// multiple of the vector width.
+TEST(Renderer, GroundShadingPathsGiveTheSameBytes) {
+  cv::Mat macro(200, 300, CV_8UC3), detail(64, 64, CV_8UC3);
+  cv::randu(macro, 0, 256);
+  cv::randu(detail, 60, 200);
+  const PinholeCamera cam = PinholeCamera::from_hfov(637, 359, deg_to_rad(70.0));
+  cv::Mat objects(359, 637, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  cv::randu(objects, 0, 256);
+  for (int y = 0; y < objects.rows; ++y)
+    for (int x = 0; x < objects.cols; ++x) {
+      cv::Vec4b& p = objects.at<cv::Vec4b>(y, x);
+      p[3] = (x * 7 + y * 13) % 23 == 0 ? 255 : 0;  // a few object pixels
+    }
+  int compared = 0;
+  for (const bool mirror : {false, true})
+    for (const bool with_detail : {false, true}) {
+      GroundTexture g;
+      g.macro_bgr = macro;
+      g.size_n_m = 40.0;
+      g.size_e_m = 60.0;
+      g.north_max_m = 20.0;
+      g.east_min_m = -30.0;
+      g.mirror = mirror;
+      if (with_detail) g.detail_bgr = detail;
+      const detail::GroundRaster raster(g);
+      for (const double tilt_rad : {0.0, 0.7, 1.25})
+        for (const float light : {0.8f, 1.7f}) {
+          const Mat3 down = (Mat3() << 0, -1, 0, 1, 0, 0, 0, 0, 1).finished();
+          const Mat3 R_world_cam = rotation_from_ypr(0.3, 0.0, 0.0) * down * Eigen::AngleAxisd(-tilt_rad, Vec3::UnitX()).matrix();
+          const Pose3 T_world_cam(R_world_cam, Vec3(3.0, -2.0, -8.0));
+          const Eigen::Matrix4d M = clip_from_world(cam, T_world_cam);
+          cv::Mat best = objects.clone(), portable = objects.clone();
+          raster.draw(M, light, best, detail::GroundRaster::ShadePath::kBest);
+          raster.draw(M, light, portable, detail::GroundRaster::ShadePath::kPortable);
+          EXPECT_EQ(cv::norm(best, portable, cv::NORM_INF), 0.0) << mirror << with_detail << tilt_rad << light;
+          cv::Mat changed;
+          cv::compare(best.reshape(1), objects.reshape(1), changed, cv::CMP_NE);
+          compared += static_cast<std::size_t>(cv::countNonZero(changed)) > objects.total() / 4 ? 1 : 0;  // the ground was drawn
+        }
+    }
+  EXPECT_EQ(compared, 24);
 }
 
 TEST(Renderer, OccluderHidesTargetInCoverage) {
