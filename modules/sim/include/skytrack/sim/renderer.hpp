@@ -49,7 +49,7 @@ struct GroundTexture {
   double size_n_m = 200.0;     // metres covered by its height
   double size_e_m = 200.0;     // metres covered by its width
   bool mirror = false;         // outside the texture: mirror (an image) or repeat (a tileable texture)
-  cv::Mat detail_bgr;          // CV_8UC3, tileable; empty = none (the detail is a second, scalar pass)
+  cv::Mat detail_bgr;          // CV_8UC3, tileable; empty = none (modulates by detail / 128)
   double detail_tile_m = 2.0;  // metres per detail tile
   double extent_m = 500.0;     // the ground quad spans +-extent around the origin
 };

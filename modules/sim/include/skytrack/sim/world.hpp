@@ -28,7 +28,7 @@ struct GroundParams {
                                        // from 5 m (wider than any view from that height, so the tiling is unseen)
   int detail_size_px = 256;            // optional fine detail texture, tiled (for coarse aerial images)
   double detail_tile_m = 2.0;          // metres per detail tile
-  double detail_strength = 0.0;        // 0 = none (the detail is a second, scalar pass over the ground pixels)
+  double detail_strength = 0.0;        // 0 = none (modulates the ground by detail / 128; about +0.3 ms a frame)
   double extent_m = 500.0;             // the ground spans +-extent metres around the origin
   template <class V>
   void visit(V& v) {
