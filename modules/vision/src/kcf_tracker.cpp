@@ -159,6 +159,11 @@ Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   colour_model_.reset();
   colour_model_.learn(frame, last_box_px_, 1.0);
   colour_score_average_ = colour_model_.score(frame, last_box_px_);
+  evidence_model_.reset();
+  evidence_model_.learn(frame, last_box_px_, 1.0);
+  evidence_ = evidence_average_ = evidence_model_.evidence(frame, last_box_px_);
+  low_evidence_frames_ = 0;
+  hint_ = {};
   search_centre_px_ = centre_px_;
   sweep_index_ = 0;
   velocity_px_ = {};
@@ -370,6 +375,11 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   const cv::Matx33d& H = motion_.H_cur_prev;
   const cv::Vec3d p = H * cv::Vec3d(search_centre_px_.x, search_centre_px_.y, 1.0);
   if (std::abs(p[2]) > 1e-9) search_centre_px_ = cv::Point2d(p[0] / p[2], p[1] / p[2]);
+  // The estimator knows better where a target that walked on behind an occluder is now.
+  if (hint_.centre_px) search_centre_px_ = *hint_.centre_px;
+  // ... and how big it is now: candidates at that size.
+  if (hint_.scale && *hint_.scale > 0.0) scale_ = std::clamp(*hint_.scale, min_scale_, max_scale_);
+  const bool evidence_checks = colour_checks_active();
 
   // The best candidate by response peak among those whose response is a clear single peak; the
   // best one overall is what gets reported while nothing qualifies.
@@ -378,9 +388,16 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   for (const auto& c : candidates(frame)) {
     const Detection d = detect(frame, c, scale_);
     const cv::Rect2d box = box_at(d.centre_px, scale_);
+    // The colour tests: the histogram (a person in another shirt) and the evidence against the
+    // surroundings (an occluder's edges); a candidate the evidence clearly backs passes both, since
+    // the histogram also counts the ground in the box, which changes as the vehicle moves.
+    const double evidence = evidence_checks ? evidence_model_.evidence(frame, box) : 0.0;
+    const bool evidence_backed = evidence_checks && params_.redetect_evidence_pass > 0.0 &&
+                                 evidence >= params_.redetect_evidence_pass * evidence_average_;
     const bool qualifies = d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction &&
-                           (params_.redetect_colour_factor <= 0.0 ||
-                            colour_model_.score(frame, box) >= params_.redetect_colour_factor * colour_score_average_);
+                           (params_.redetect_colour_factor <= 0.0 || evidence_backed ||
+                            colour_model_.score(frame, box) >= params_.redetect_colour_factor * colour_score_average_) &&
+                           (!evidence_checks || evidence >= params_.redetect_evidence_factor * evidence_average_);
     if (qualifies && d.peak > best.peak) {
       best = d;
       response_.copyTo(best_response_);
@@ -402,6 +419,7 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
     centre_px_ = best.centre_px;
     velocity_px_ = {};
     peak_average_ = best.peak;
+    low_evidence_frames_ = 0;
     last_box_px_ = box;
     out.box_px = box;
     out.status = best.peak < params_.uncertain_threshold ? TrackStatus::kUncertain : TrackStatus::kTracking;
@@ -424,7 +442,15 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
     out.psr = d.psr;
     const cv::Rect2d box = box_at(d.centre_px, scale_);
     const bool sudden_drop = peak_average_ > 0.0 && d.peak < params_.relative_loss_factor * peak_average_;
-    if (d.peak < params_.loss_threshold || sudden_drop || visible_fraction(box, frame.size()) < params_.min_visible_fraction) {
+    // Occlusion by colour: the target's colours leave the box (see the header).
+    const bool evidence_checks = colour_checks_active() && (peak_average_ <= 0.0 || d.peak < params_.occlusion_peak_factor * peak_average_);
+    evidence_ = evidence_model_.evidence(frame, box);
+    const bool evidence_low = evidence_checks && evidence_ < params_.occlusion_evidence_factor * evidence_average_;
+    low_evidence_frames_ = evidence_low ? low_evidence_frames_ + 1 : 0;
+    const bool occluded = evidence_low && low_evidence_frames_ >= params_.occlusion_frames;
+    const bool hold = evidence_checks && evidence_ < params_.occlusion_hold_factor * evidence_average_;
+    if (d.peak < params_.loss_threshold || sudden_drop || occluded ||
+        visible_fraction(box, frame.size()) < params_.min_visible_fraction) {
       // Seed 000 III-B: the target is lost; freeze the model, keep the last box, start re-detecting.
       lost_ = true;
       search_centre_px_ = centre_px_;
@@ -443,16 +469,28 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
         }
       }
     } else {
-      peak_average_ = peak_average_ > 0.0 ? (1.0 - params_.peak_average_rate) * peak_average_ + params_.peak_average_rate * d.peak : d.peak;
+      if (!hold)
+        peak_average_ = peak_average_ > 0.0 ? (1.0 - params_.peak_average_rate) * peak_average_ + params_.peak_average_rate * d.peak : d.peak;
+      cv::Point2d found = d.centre_px;
+      if (params_.colour_recentre_weight > 0.0 && colour_checks_active() && !hold) {
+        // A partial occlusion can leave the filter half on the occluder: the target's colours say where it is.
+        if (auto c = evidence_model_.centroid(frame, box)) found += params_.colour_recentre_weight * (*c - found);
+      }
       const double b = params_.velocity_smoothing;
-      velocity_px_ = (1.0 - b) * velocity_px_ + b * (d.centre_px - centre_px_);
-      centre_px_ = d.centre_px;
-      const bool uncertain = d.peak < params_.uncertain_threshold;
+      velocity_px_ = (1.0 - b) * velocity_px_ + b * (found - centre_px_);
+      centre_px_ = found;
+      const bool uncertain = d.peak < params_.uncertain_threshold || hold;
       out.status = uncertain ? TrackStatus::kUncertain : TrackStatus::kTracking;
-      const double rate = params_.interp_factor * (uncertain ? params_.uncertain_learning_factor : 1.0);
+      const double rate = hold ? 0.0 : params_.interp_factor * (uncertain ? params_.uncertain_learning_factor : 1.0);
       if (params_.scale_adaptation && !uncertain) {
         const double f = scale_filter_.estimate(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_));
         scale_ = std::clamp(scale_ * std::pow(f, params_.scale_damping), min_scale_, max_scale_);
+      }
+      if (hint_.scale && *hint_.scale > 0.0) {
+        // The range's word on the size: bounded, and a pull towards it (see the header).
+        const double h = *hint_.scale, r = params_.scale_hint_max_ratio;
+        scale_ = std::clamp(scale_, h / r, h * r);
+        scale_ = std::clamp(scale_ * std::pow(h / scale_, params_.scale_hint_weight), min_scale_, max_scale_);
       }
       if (rate > 0.0) {
         train(frame, centre_px_, scale_, rate);
@@ -466,6 +504,11 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
         colour_score_average_ = (1.0 - a) * colour_score_average_ + a * colour_model_.score(frame, last_box_px_);
         colour_model_.learn(frame, last_box_px_, params_.colour_model_rate);
       }
+      if (!uncertain) {
+        const double a = params_.evidence_average_rate;
+        evidence_average_ = (1.0 - a) * evidence_average_ + a * evidence_;
+        evidence_model_.learn(frame, last_box_px_, params_.colour_evidence_rate);
+      }
     }
   } else if (params_.redetection) {
     redetect(frame, out);
@@ -477,7 +520,12 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
   if (params_.redetection && !detector_fed) {
     if (auto s = detector_.remember(frame); !s) return s.error();
   }
+  hint_ = {};
   return out;
+}
+
+bool KcfTracker::colour_checks_active() const {
+  return params_.occlusion_evidence_factor > 0.0 && evidence_average_ >= params_.min_colour_evidence;
 }
 
 cv::Mat KcfTracker::response_map() const {
@@ -518,6 +566,20 @@ void register_kcf_trackers(TrackerRegistry& registry) {
                      "skytrack KCF (Henriques TPAMI 2015): fHOG + colour, Gaussian kernel, sub-cell peak, DSST scale, seed-000 "
                      "loss detection and frame-difference re-detection with camera-motion compensation",
                      make("kcf", none));
+  YAML::Node no_evidence(YAML::NodeType::Map);
+  no_evidence["occlusion_evidence_factor"] = 0.0;
+  (void)registry.add("kcf-no-evidence",
+                     "ablation of kcf: without the colour-evidence occlusion check (loss from the response alone, as seed 000)",
+                     make("kcf-no-evidence", no_evidence));
+  YAML::Node onboard(YAML::NodeType::Map);
+  onboard["colour_recentre_weight"] = 0.15;
+  onboard["template_size_px"] = 64;
+  onboard["scale"]["scale_count"] = 9;
+  (void)registry.add("kcf-onboard",
+                     "kcf for the onboard closed loop (skytrack sim's default): re-centres the box on the target's colours "
+                     "(no drift after partial occlusions), with a 64 px template and 9 scales for the loop's time budget; "
+                     "below kcf on the tiny drones of the real sequences (docs/BENCHMARKS.md)",
+                     make("kcf-onboard", onboard));
   YAML::Node paper(YAML::NodeType::Map);
   paper["colour_features"] = false;
   paper["window_sigma_factor"] = 0.0;

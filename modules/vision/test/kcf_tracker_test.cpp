@@ -230,6 +230,98 @@ TEST(KcfTracker, RedetectsReappearanceElsewhereWithCameraMotion) {
   EXPECT_LE(reacquired_at, 38) << "the reappearance was not re-detected quickly";
 }
 
+// A colour target walks behind an occluder whose texture has the same shapes in other colours (a
+// building's edges): fHOG cannot tell them apart, so the response stays high and seed 000's loss test
+// alone keeps "tracking" the occluder; the colour evidence falls to zero and reports the loss.
+TEST(KcfTracker, ColourEvidenceReportsAnOccluderWithTheTargetsShapes) {
+  const cv::Size size(400, 300);
+  const cv::Mat ground_t = texture(size, 70, 2.0, 15.0);
+  const cv::Mat shape = texture({40, 64}, 71, 1.2, 60.0);
+  cv::Mat ground, target, occluder;
+  {
+    cv::Mat g3[] = {ground_t * 0.5, ground_t * 0.9, ground_t * 0.55};  // green grass
+    cv::merge(g3, 3, ground);
+    cv::Mat t3[] = {shape * 0.25, shape * 0.25, shape};  // red shirt
+    cv::merge(t3, 3, target);
+    cv::Mat o3[] = {shape * 0.85, shape * 0.9, shape * 0.95};  // a beige wall with the same edges
+    cv::merge(o3, 3, occluder);
+  }
+  const cv::Rect box(180, 110, 40, 64);
+  auto frame = [&](bool occluded) {
+    cv::Mat f = ground.clone();
+    (occluded ? occluder : target).copyTo(f(box));
+    return f;
+  };
+  auto run = [&](const KcfParams& p) {
+    KcfTracker kcf(p);
+    EXPECT_TRUE(kcf.init(frame(false), box).ok());
+    for (int k = 0; k < 10; ++k) EXPECT_EQ(kcf.update(frame(false))->status, TrackStatus::kTracking);
+    int lost_after = -1;
+    for (int k = 1; k <= 30 && lost_after < 0; ++k)
+      if (kcf.update(frame(true))->status == TrackStatus::kLost) lost_after = k;
+    return lost_after;
+  };
+  KcfParams off;
+  off.occlusion_evidence_factor = 0.0;
+  EXPECT_EQ(run(off), -1) << "the response alone does not see this occlusion (else the test shows nothing)";
+  const KcfParams on;
+  const int lost_after = run(on);
+  EXPECT_GE(lost_after, 1);
+  EXPECT_LE(lost_after, on.occlusion_frames + 1) << "lost within occlusion_frames of the occlusion";
+}
+
+TEST(KcfTracker, ScaleHintBoundsAndPullsTheScale) {
+  const cv::Rect box(100, 80, 30, 24);
+  const cv::Mat grey = scene_with_object({300, 240}, box, 72);
+  KcfTracker kcf;
+  ASSERT_TRUE(kcf.init(grey, box).ok());
+  TrackHint hint;
+  hint.scale = 1.8;  // the range says the target is now 1.8 times as big as at the selection
+  kcf.hint_next(hint);
+  ASSERT_TRUE(kcf.update(grey).ok());
+  EXPECT_GE(kcf.scale(), 1.8 / kcf.params().scale_hint_max_ratio - 1e-9);
+  double previous = kcf.scale();
+  for (int k = 0; k < 20; ++k) {
+    kcf.hint_next(hint);
+    ASSERT_TRUE(kcf.update(grey).ok());
+    EXPECT_GE(kcf.scale(), previous - 0.02) << "frame " << k << ": pulled towards the hint";
+    previous = kcf.scale();
+  }
+  EXPECT_NEAR(kcf.scale(), 1.8, 0.2);
+  // Without hints the scale filter is on its own again: the image did not change, nor does the scale much.
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(kcf.update(grey).ok());
+  EXPECT_NEAR(kcf.scale(), previous, 0.1);
+}
+
+TEST(KcfTracker, PositionHintCentresTheSearchWhileLost) {
+  // The target vanishes and comes back, static, 260 px away. With one candidate a frame (the search
+  // centre), only the hint finds it there.
+  const cv::Mat background = texture({480, 360}, 73, 2.0, 15.0);
+  const cv::Mat object = texture({36, 30}, 74, 1.2, 60.0);
+  auto frame = [&](int where) {  // 0: first place, 1: gone, 2: second place
+    cv::Mat f = background.clone();
+    if (where == 0) object.copyTo(f(cv::Rect(60, 60, 36, 30)));
+    if (where == 2) object.copyTo(f(cv::Rect(300, 160, 36, 30)));
+    return f;
+  };
+  auto run = [&](bool with_hint) {
+    KcfParams p;
+    p.max_candidates = 1;
+    KcfTracker kcf(p);
+    EXPECT_TRUE(kcf.init(frame(0), cv::Rect2d(60, 60, 36, 30)).ok());
+    for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(0))->status, TrackStatus::kLost);
+    EXPECT_EQ(kcf.update(frame(1))->status, TrackStatus::kLost);
+    for (int k = 0; k < 5; ++k) {
+      if (with_hint) kcf.hint_next(TrackHint{cv::Point2d(300 + 18 + 6, 160 + 15 - 4), std::nullopt});
+      auto r = kcf.update(frame(2));
+      if (r->status != TrackStatus::kLost) return iou(r->box_px, cv::Rect2d(300, 160, 36, 30));
+    }
+    return -1.0;
+  };
+  EXPECT_LT(run(false), 0.0) << "without the hint the search stays at the last place";
+  EXPECT_GT(run(true), 0.7);
+}
+
 TEST(KcfTracker, AcceptsGreyAndBgrAndExposesTheResponse) {
   const cv::Rect box(100, 80, 30, 24);
   const cv::Mat grey = scene_with_object({300, 240}, box, 60);
@@ -287,6 +379,12 @@ TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
   register_kcf_trackers(registry);
   ASSERT_TRUE(registry.contains("kcf"));
   ASSERT_TRUE(registry.contains("kcf-paper"));
+  ASSERT_TRUE(registry.contains("kcf-no-evidence"));
+  ASSERT_TRUE(registry.contains("kcf-onboard"));
+  auto onboard = registry.create("kcf-onboard");
+  ASSERT_TRUE(onboard.ok());
+  EXPECT_GT(dynamic_cast<KcfTracker*>(onboard->get())->params().colour_recentre_weight, 0.0);
+  EXPECT_EQ(dynamic_cast<KcfTracker*>(onboard->get())->params().template_size_px, 64);
   auto t = registry.create("kcf", YAML::Load("{loss_threshold: 0.2, uncertain_threshold: 0.3, motion: {diff_threshold: 20}}"));
   ASSERT_TRUE(t.ok()) << t.error().message;
   EXPECT_EQ((*t)->name(), "kcf");

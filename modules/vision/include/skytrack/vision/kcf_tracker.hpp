@@ -37,10 +37,30 @@
 // blobs leave budget to spare, windows on square rings of growing radius around it are scored in turn
 // ("a search that widens around the last known position"). The size of the candidates is the last
 // tracked size (the paper's initial size, adapted by the scale filter).
+//
+// Occlusion by colour (skytrack, beyond seed 000): behind an occluder the response can stay high on
+// its edges, with a clear single peak, and the filter then follows the occluder. The colours do not
+// follow: the box's colour evidence against its surroundings (colour_model.hpp, ColourEvidence, DAT's
+// object likelihood) falls from about its running average to nearly zero. Under
+// occlusion_hold_factor times the average nothing learns (a partial occlusion does not enter the
+// models); under occlusion_evidence_factor times the average for occlusion_frames frames the target
+// is lost. Re-detection candidates must show redetect_evidence_factor times the average. The check
+// runs only while the average reaches min_colour_evidence, i.e. when the target's colours set it
+// apart from its surroundings (not for a grey target on grey ground), and acts only while the response
+// peak also fell under occlusion_peak_factor times its running average (which stops adapting while
+// nothing learns): an occluder coming in lowers both, spray or a change of light around the target
+// only its colours.
+// Hints (Tracker::hint_next, from the onboard estimator and the camera geometry): a position hint
+// replaces the camera-motion-carried last position as the centre of the re-detection search; a scale
+// hint (the size the range predicts) sets the size of re-detection candidates and, while tracking,
+// keeps the scale within scale_hint_max_ratio of it and pulls it there by scale_hint_weight a frame:
+// on a textured ground the scale filter can grow the box to several times the target, after which
+// the filter follows the ground.
 
 #include <opencv2/core.hpp>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "skytrack/detection/motion_detector.hpp"
@@ -79,6 +99,8 @@ struct KcfParams {
   double scale_damping = 1.0;        // each frame applies the estimated scale change to this power (1: DSST as is)
   double min_target_side_px = 4.0;   // the scale never shrinks the target's shorter side below this, image px
   ScaleFilterParams scale;           // DSST parameters (section "scale")
+  double scale_hint_max_ratio = 1.3; // a scale hint bounds the scale to [hint / this, hint x this]; skytrack
+  double scale_hint_weight = 0.1;    // ... and pulls it this share of the way (in log scale) each frame
 
   // Loss detection: seed 000 sec. III-B.
   double loss_threshold = 0.17;      // response peak under which the target is lost; seed 000 III-B
@@ -96,6 +118,16 @@ struct KcfParams {
   double redetect_colour_factor = 0.8;  // ... and its colour score (colour_model.hpp) this x the tracked average (0: off)
   double colour_model_rate = 0.02;   // learning rate of that colour model while tracking
   double redetect_min_psr = 10.0;    // ... and its peak-to-sidelobe ratio this: chance matches on clutter have flat responses; tuned
+  double occlusion_evidence_factor = 0.3;  // lost when the colour evidence stays under this x its running average (0: off); skytrack
+  int occlusion_frames = 3;          // ... for this many frames in a row
+  double occlusion_hold_factor = 0.6;  // under this x the average nothing learns and the status is uncertain; skytrack
+  double min_colour_evidence = 0.15; // the colour checks run only while the average evidence reaches this; skytrack
+  double occlusion_peak_factor = 0.85;  // ... and act only while the response peak is under this x its running average (1: always)
+  double redetect_evidence_factor = 0.25; // re-detection candidates need this x the average evidence (when the checks run)
+  double redetect_evidence_pass = 1.0; // ... and with this x the average they pass the histogram check (redetect_colour_factor) too (0: never)
+  double colour_evidence_rate = 0.02;  // learning rate of the evidence model (target and surroundings) while tracking
+  double evidence_average_rate = 0.1;  // update rate of the evidence's running average
+  double colour_recentre_weight = 0.0; // while the colour checks run, move the found centre this share towards the evidence centroid (0: off); skytrack
   int max_candidates = 8;            // windows scored per frame while lost (blobs first, then the widening search)
   double min_blob_area_ratio = 0.02; // blobs smaller than this x target area are ignored
   double max_blob_area_ratio = 16.0; // blobs larger than this x target area are ignored
@@ -126,6 +158,8 @@ struct KcfParams {
     v.field("scale_damping", scale_damping, 0.0, 1.0);
     v.field("min_target_side_px", min_target_side_px, 1.0, 1000.0);
     v.section("scale", scale);
+    v.field("scale_hint_max_ratio", scale_hint_max_ratio, 1.0, 100.0);
+    v.field("scale_hint_weight", scale_hint_weight, 0.0, 1.0);
     v.field("loss_threshold", loss_threshold, 0.0, 1.0);
     v.field("relative_loss_factor", relative_loss_factor, 0.0, 1.0);
     v.field("peak_average_rate", peak_average_rate, 0.0, 1.0);
@@ -139,6 +173,16 @@ struct KcfParams {
     v.field("redetect_colour_factor", redetect_colour_factor, 0.0, 2.0);
     v.field("colour_model_rate", colour_model_rate, 0.0, 1.0);
     v.field("redetect_min_psr", redetect_min_psr, 0.0, 1000.0);
+    v.field("occlusion_evidence_factor", occlusion_evidence_factor, 0.0, 1.0);
+    v.field("occlusion_frames", occlusion_frames, 1, 1000);
+    v.field("occlusion_hold_factor", occlusion_hold_factor, 0.0, 1.0);
+    v.field("min_colour_evidence", min_colour_evidence, 0.0, 1.0);
+    v.field("occlusion_peak_factor", occlusion_peak_factor, 0.0, 1e3);
+    v.field("redetect_evidence_factor", redetect_evidence_factor, 0.0, 2.0);
+    v.field("redetect_evidence_pass", redetect_evidence_pass, 0.0, 100.0);
+    v.field("colour_evidence_rate", colour_evidence_rate, 0.0, 1.0);
+    v.field("evidence_average_rate", evidence_average_rate, 0.0, 1.0);
+    v.field("colour_recentre_weight", colour_recentre_weight, 0.0, 1.0);
     v.field("max_candidates", max_candidates, 1, 256);
     v.field("min_blob_area_ratio", min_blob_area_ratio, 0.0, 1e6);
     v.field("max_blob_area_ratio", max_blob_area_ratio, 0.0, 1e6);
@@ -164,10 +208,14 @@ class KcfTracker final : public Tracker {
   // (cols/2, rows/2) is the window's centre; the peak is at the found position. While lost: the
   // response of the best re-detection candidate.
   [[nodiscard]] cv::Mat response_map() const override;
+  void hint_next(const TrackHint& hint) override { hint_ = hint; }
 
   [[nodiscard]] const KcfParams& params() const { return params_; }
   [[nodiscard]] double scale() const { return scale_; }          // current size / initial size
   [[nodiscard]] bool lost() const { return lost_; }
+  // The box's colour evidence of the last frame and its running average (ColourEvidence).
+  [[nodiscard]] double colour_evidence() const { return evidence_; }
+  [[nodiscard]] double colour_evidence_average() const { return evidence_average_; }
   [[nodiscard]] cv::Size feature_cells() const { return cells_; }
   // Motion detection of the last frame while lost (empty otherwise): for inspection and tests.
   [[nodiscard]] const detection::MotionDetection& last_motion() const { return motion_; }
@@ -190,6 +238,7 @@ class KcfTracker final : public Tracker {
   [[nodiscard]] double visible_fraction(const cv::Rect2d& box, cv::Size image) const;
   std::vector<cv::Point2d> candidates(const cv::Mat& frame);
   bool redetect(const cv::Mat& frame, TrackOutput& out);
+  [[nodiscard]] bool colour_checks_active() const;
 
   KcfParams params_;
   std::string name_;
@@ -217,6 +266,11 @@ class KcfTracker final : public Tracker {
   double peak_average_ = 0.0;   // running average of the response peak while tracking (0: none yet)
   ColourModel colour_model_;    // verifies re-detection candidates
   double colour_score_average_ = 0.5;  // running average of the tracked box's colour score
+  ColourEvidence evidence_model_;     // target colours against the surroundings (occlusion check)
+  double evidence_ = 0.0;             // the last box's evidence
+  double evidence_average_ = 0.0;     // its running average while tracking
+  int low_evidence_frames_ = 0;       // frames in a row under occlusion_evidence_factor x the average
+  TrackHint hint_;                    // the hint for the next frame
 
   // Model and constants.
   cv::Mat yf_;         // label spectrum, cells

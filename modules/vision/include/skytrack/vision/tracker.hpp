@@ -34,6 +34,11 @@ struct TrackOutput {
   TrackStatus status = TrackStatus::kLost;
 };
 
+struct TrackHint {
+  std::optional<cv::Point2d> centre_px;  // where the target's box centre is expected, image px
+  std::optional<double> scale;           // its expected size over its size at init (from the range), > 0
+};
+
 class Tracker {
  public:
   virtual ~Tracker() = default;
@@ -46,6 +51,10 @@ class Tracker {
   // The last correlation response map (CV_32F, in feature cells, peak at the found position), for
   // trackers that have one; empty otherwise.
   [[nodiscard]] virtual cv::Mat response_map() const { return {}; }
+  // What another source (the onboard estimator, from the camera geometry) expects of the target in the
+  // next frame given to update(). Applies to that one frame; a tracker may use it or ignore it (the
+  // default ignores it).
+  virtual void hint_next(const TrackHint& hint) { (void)hint; }
 };
 
 // Checks a frame and an initial box the same way for every tracker: non-empty 8-bit 1- or 3-channel
