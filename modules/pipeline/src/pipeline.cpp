@@ -113,7 +113,26 @@ Status Pipeline::select_target(const FrameInput& frame, const cv::Rect2d& box_px
   imm_.reset();
   follower_.reset();
   FrameOutput scratch;
-  return measure(frame, box_centre(box_px), 1.0, scratch);
+  if (auto st = measure(frame, box_centre(box_px), 1.0, scratch); !st) return st;
+  selection_height_px_.reset();
+  if (scratch.measured) selection_height_px_ = projected_height_px(scratch.measured_p_world_m, frame.nav);
+  return ok_status();
+}
+
+std::optional<Vec2> Pipeline::project_to_image(const Vec2& p_world_m, double height_m, const NavState& nav) const {
+  const Vec2 rel = p_world_m - nav.p_world_m;
+  const Vec3 rel_world(rel.x(), rel.y(), nav.altitude_m - height_m);
+  const Mat3 R_world_base = params_.gimbal_stabilized ? Rz(nav.yaw_rad()) : nav.R_world_body();
+  const Vec3 dir_cam = estimation::R_body_cam(nav.gimbal).transpose() * (R_world_base.transpose() * rel_world);
+  return camera_.project(dir_cam);
+}
+
+std::optional<double> Pipeline::projected_height_px(const Vec2& p_world_m, const NavState& nav) const {
+  auto bottom = project_to_image(p_world_m, 0.0, nav);
+  auto top = project_to_image(p_world_m, 2.0 * params_.target_height_m, nav);
+  if (!bottom || !top) return std::nullopt;
+  const double h = (*bottom - *top).norm();
+  return h > 1e-6 ? std::optional<double>(h) : std::nullopt;
 }
 
 control::GimbalCommand Pipeline::point_at_prediction(Timestamp t_now, const NavState& nav_now) const {
@@ -134,8 +153,7 @@ control::GimbalCommand Pipeline::point_at_prediction(Timestamp t_now, const NavS
       std::clamp(params_.lost_gimbal_gain_1_s * cmd.error_rad.yaw_rad, -g.max_yaw_rate_rad_s(), g.max_yaw_rate_rad_s());
   cmd.pitch_rate_rad_s = std::clamp(params_.lost_gimbal_gain_1_s * cmd.error_rad.pitch_rad, -g.max_pitch_rate_rad_s(),
                                     g.max_pitch_rate_rad_s());
-  const Vec3 dir_cam = estimation::R_body_cam(nav_now.gimbal).transpose() * dir_base;
-  if (auto uv = camera_.project(dir_cam)) cmd.forecast_uv_px = *uv;
+  if (auto uv = project_to_image(pred->p_world_m(), params_.target_height_m, nav_now)) cmd.forecast_uv_px = *uv;
   return cmd;
 }
 
@@ -151,6 +169,23 @@ Result<FrameOutput> Pipeline::process_frame(const FrameInput& frame, Timestamp t
   have_frame_ = true;
   last_frame_t_ = frame.t_capture;
 
+  // Tell the tracker what the IMM-EKF's prediction and the camera geometry expect in this frame (ours;
+  // seed 000's tracker works from the image alone): while lost, where the target is (its re-detection
+  // then searches where a target that walked on behind an occluder comes out, not around the last
+  // position); always, how big it is (the projected height at the predicted range, over that at the
+  // selection), so that the tracker's scale stays true to the range.
+  if (params_.hint_tracker && estimate_recent(frame.t_capture)) {
+    if (auto pred = imm_.predicted(frame.t_capture)) {
+      vision::TrackHint hint;
+      if (phase_ == TrackPhase::kLost) {
+        if (auto uv = project_to_image(pred->p_world_m(), params_.target_height_m, frame.nav)) hint.centre_px = cv::Point2d(uv->x(), uv->y());
+      }
+      if (selection_height_px_) {
+        if (auto h = projected_height_px(pred->p_world_m(), frame.nav)) hint.scale = *h / *selection_height_px_;
+      }
+      tracker_->hint_next(hint);
+    }
+  }
   auto track = tracker_->update(frame.image);
   if (!track) return track.error();
   FrameOutput out;

@@ -19,7 +19,9 @@ Timestamp at(double s) { return Timestamp::from_seconds(s); }
 // Reports whatever the test scripted for the next frame (the last one again when the script runs out).
 class ScriptedTracker final : public vision::Tracker {
  public:
-  explicit ScriptedTracker(std::deque<TrackOutput>* script) : script_(script) {}
+  explicit ScriptedTracker(std::deque<TrackOutput>* script, std::vector<vision::TrackHint>* hints = nullptr)
+      : script_(script), hints_(hints) {}
+  void hint_next(const vision::TrackHint& hint) override { hint_ = hint; }
   [[nodiscard]] std::string name() const override { return "scripted"; }
   Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override { return vision::validate_init(frame, box_px); }
   Result<TrackOutput> update(const cv::Mat& frame) override {
@@ -27,11 +29,15 @@ class ScriptedTracker final : public vision::Tracker {
     if (script_->empty()) return make_error(ErrorCode::kFailedPrecondition, "script empty");
     TrackOutput out = script_->front();
     if (script_->size() > 1) script_->pop_front();
+    if (hints_) hints_->push_back(hint_);  // the hint this frame came with (empty if none)
+    hint_ = {};
     return out;
   }
 
  private:
   std::deque<TrackOutput>* script_;
+  std::vector<vision::TrackHint>* hints_;
+  vision::TrackHint hint_;
 };
 
 struct Scene {
@@ -39,6 +45,7 @@ struct Scene {
   PipelineParams params;
   cv::Mat image = cv::Mat(360, 640, CV_8UC3, cv::Scalar(90, 120, 80));
   std::deque<TrackOutput> script;
+  std::vector<vision::TrackHint> hints;
 
   Scene() {
     // Exact inputs: the test's geometry has no noise, the covariance only weights the IMM.
@@ -71,7 +78,17 @@ struct Scene {
     return o;
   }
 
-  Result<Pipeline> make() { return Pipeline::create(params, camera, std::make_unique<ScriptedTracker>(&script)); }
+  Result<Pipeline> make() { return Pipeline::create(params, camera, std::make_unique<ScriptedTracker>(&script, &hints)); }
+
+  // Image length of the target (a vertical segment from the ground to 2 x target_height_m) at p_world.
+  [[nodiscard]] double height_px(const Vec2& p_world, const NavState& s) const {
+    const Mat3 R_world_base = Eigen::AngleAxisd(s.yaw_rad(), Vec3::UnitZ()).toRotationMatrix();
+    auto project = [&](double h) {
+      const Vec3 rel(p_world.x() - s.p_world_m.x(), p_world.y() - s.p_world_m.y(), s.altitude_m - h);
+      return *camera.project(estimation::R_body_cam(s.gimbal).transpose() * (R_world_base.transpose() * rel));
+    };
+    return (project(0.0) - project(2.0 * params.target_height_m)).norm();
+  }
 };
 
 TEST(Pipeline, RejectsBadConstruction) {
@@ -198,6 +215,57 @@ TEST(Pipeline, LostTargetMeansHoverWhileTheGimbalFollowsThePrediction) {
   ASSERT_TRUE(held.ok());
   EXPECT_DOUBLE_EQ(held->gimbal.yaw_rate_rad_s, 0.0);
   EXPECT_DOUBLE_EQ(held->gimbal.pitch_rate_rad_s, 0.0);
+}
+
+TEST(Pipeline, HintsTheTrackerWithTheRangeScaleAndWhileLostWithThePredictedPosition) {
+  Scene sc;
+  auto p = sc.make();
+  ASSERT_TRUE(p.ok());
+  const Vec2 v_target(-1.0, 0.5);  // coming closer, to the right
+  auto target_at = [&](double t) -> Vec2 { return Vec2(16.0, 0.0) + t * v_target; };
+  const GimbalAngles g{0.0, deg_to_rad(-20.0)};
+  const NavState s0 = sc.nav(0.0, g);
+  const double h0 = sc.height_px(target_at(0.0), s0);
+  ASSERT_TRUE(p->select_target({at(0.0), sc.image, s0}, sc.box_at(*sc.pixel_of(target_at(0.0), s0)).box_px).ok());
+  for (int k = 1; k <= 90; ++k) {
+    const double t = k / 30.0;
+    const NavState s = sc.nav(t, g);
+    sc.script = {sc.box_at(*sc.pixel_of(target_at(t), s))};
+    ASSERT_TRUE(p->process_frame({at(t), sc.image, s}, at(t), s).ok());
+  }
+  ASSERT_EQ(sc.hints.size(), 90u);
+  for (std::size_t k = 0; k < sc.hints.size(); ++k) {
+    const double t = double(k + 1) / 30.0;
+    EXPECT_FALSE(sc.hints[k].centre_px.has_value()) << "no position hint while tracking";
+    ASSERT_TRUE(sc.hints[k].scale.has_value()) << "frame " << k;
+    // The projected height at the predicted range over that at the selection; the prediction lags the
+    // truth by under a frame of motion once the filter has converged.
+    if (k > 30) EXPECT_NEAR(*sc.hints[k].scale, sc.height_px(target_at(t), sc.nav(t, g)) / h0, 0.01) << "frame " << k;
+  }
+  EXPECT_GT(*sc.hints.back().scale, 1.15) << "the target came 3 m closer";
+
+  sc.script = {sc.box_at(Vec2(320, 180), TrackStatus::kLost)};
+  for (int k = 0; k < 2; ++k) {
+    const double t = 3.1 + k / 30.0;
+    ASSERT_TRUE(p->process_frame({at(t), sc.image, sc.nav(t, g)}, at(t), sc.nav(t, g)).ok());
+  }
+  // The first lost frame was announced by the tracker itself; the next comes with the prediction.
+  ASSERT_TRUE(sc.hints.back().centre_px.has_value());
+  const double t_last = 3.1 + 1.0 / 30.0;
+  const Vec2 truth = *sc.pixel_of(target_at(t_last), sc.nav(t_last, g));
+  EXPECT_NEAR(sc.hints.back().centre_px->x, truth.x(), 2.0);
+  EXPECT_NEAR(sc.hints.back().centre_px->y, truth.y(), 2.0);
+
+  sc.params.hint_tracker = false;
+  sc.hints.clear();
+  auto quiet = sc.make();
+  ASSERT_TRUE(quiet.ok());
+  ASSERT_TRUE(quiet->select_target({at(0.0), sc.image, s0}, sc.box_at(*sc.pixel_of(target_at(0.0), s0)).box_px).ok());
+  sc.script = {sc.box_at(*sc.pixel_of(target_at(0.1), sc.nav(0.1, g)))};
+  ASSERT_TRUE(quiet->process_frame({at(0.1), sc.image, sc.nav(0.1, g)}, at(0.1), sc.nav(0.1, g)).ok());
+  ASSERT_EQ(sc.hints.size(), 1u);
+  EXPECT_FALSE(sc.hints[0].scale.has_value());
+  EXPECT_FALSE(sc.hints[0].centre_px.has_value());
 }
 
 TEST(Pipeline, HoldModeFreezesTheGimbalAndFollowModeKeepsFlyingWhenAsked) {

@@ -13,7 +13,7 @@ namespace {
 std::unique_ptr<vision::Tracker> make_kcf() {
   vision::TrackerRegistry registry;
   vision::register_kcf_trackers(registry);
-  auto t = registry.create("kcf");
+  auto t = registry.create("kcf-onboard");  // skytrack sim's default
   EXPECT_TRUE(t.ok()) << t.error().describe();
   return t.ok() ? std::move(*t) : nullptr;
 }

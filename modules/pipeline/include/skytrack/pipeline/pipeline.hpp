@@ -15,7 +15,11 @@
 // UAV hovers and starts to search the target when the target loss is detected"). The paper leaves the
 // gimbal's behaviour while lost open; by default (lost_gimbal = predict, ours) the gimbal keeps pointing
 // at the IMM-EKF's prediction for lost_predict_max_s, so that a target walking out of a passage appears
-// in the image where the re-detection looks; lost_gimbal = hold freezes it.
+// in the image where the re-detection looks; lost_gimbal = hold freezes it. Before each frame the tracker
+// gets a hint (hint_tracker, ours): while lost, the prediction projected into the frame, so that its
+// re-detection searches there rather than around the last position; always, the size the range
+// predicts (projected_height_px at the prediction over that at the selection), which keeps a tracker's
+// scale from growing onto the ground around a small target.
 //
 // Pure: plain structs in and out, no clock, no I/O, no threads. The caller (an adapter: the simulator's
 // closed loop, an autopilot link) keeps time, feeds frames in capture order with the vehicle state at
@@ -71,9 +75,10 @@ struct PipelineParams {
   double uncertain_noise_factor = 2.0;  // their measurement std is multiplied by this
   double reinit_distance_m = 4.0;     // after a loss, a measurement this far from the prediction restarts the IMM; m
   LostGimbal lost_gimbal = LostGimbal::kPredict;  // gimbal while lost (see above)
-  double lost_predict_max_s = 6.0;    // how long the gimbal follows the prediction while lost; s (ours)
+  double lost_predict_max_s = 10.0;   // how long the gimbal follows the prediction while lost (imm.max_gap_s bounds it); s (ours)
   double lost_gimbal_gain_1_s = 3.0;  // pointing gain towards the prediction; (rad/s)/rad (ours)
   bool hover_when_lost = true;        // seed 000 III-B; false: keep following the prediction for lost_predict_max_s
+  bool hint_tracker = true;           // give the tracker the predicted position (while lost) and size (always) in each frame (ours)
   template <class V>
   void visit(V& v) {
     v.section("geolocation", geolocation);
@@ -94,6 +99,7 @@ struct PipelineParams {
     v.field("lost_predict_max_s", lost_predict_max_s, 0.0, 1e4);
     v.field("lost_gimbal_gain_1_s", lost_gimbal_gain_1_s, 0.0, 100.0);
     v.field("hover_when_lost", hover_when_lost);
+    v.field("hint_tracker", hint_tracker);
   }
 };
 
@@ -155,6 +161,10 @@ class Pipeline {
   [[nodiscard]] estimation::GeolocationInput geolocation_input(const NavState& nav, const Vec2& uv_px) const;
   // Gimbal rates that point at the predicted target (lost_gimbal = predict).
   [[nodiscard]] control::GimbalCommand point_at_prediction(Timestamp t_now, const NavState& nav_now) const;
+  // The world point p_world_m, height_m above the ground, in the image of a camera at nav; none behind it.
+  [[nodiscard]] std::optional<Vec2> project_to_image(const Vec2& p_world_m, double height_m, const NavState& nav) const;
+  // Image length of a vertical target (ground to 2 x target_height_m) standing at p_world_m, px.
+  [[nodiscard]] std::optional<double> projected_height_px(const Vec2& p_world_m, const NavState& nav) const;
   [[nodiscard]] bool estimate_recent(Timestamp t) const;
 
   PipelineParams params_;
@@ -166,6 +176,7 @@ class Pipeline {
   TrackPhase phase_ = TrackPhase::kIdle;
   bool lost_since_last_measurement_ = false;
   bool have_frame_ = false;
+  std::optional<double> selection_height_px_;  // projected_height_px of the target at the selection
   Timestamp last_frame_t_;
   Timestamp last_measurement_t_;
   Timestamp lost_since_;
