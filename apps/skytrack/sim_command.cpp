@@ -50,7 +50,7 @@ struct SimOptions {
   std::string controller = "lyapunov";
   std::optional<uint64_t> seed; // default: the scenario's
   int runs = 1;
-  std::string tracker = "kcf";
+  std::string tracker = "kcf-onboard";
   std::string tracker_config;   // YAML map of tracker parameters
   std::string config;           // YAML ClosedLoopParams (pipeline, nav, evaluation)
   double duration_s = 0.0;      // > 0: overrides the scenario's duration
@@ -659,7 +659,7 @@ void add_sim_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--seed", opt->seed, "Seed of the first run (default: the scenario's seed)");
   cmd->add_option("--runs", opt->runs, "Number of runs, seeds seed .. seed + runs - 1")->check(CLI::Range(1, 100000));
   cmd->add_option("--tracker", opt->tracker,
-                  "Tracker name (see `skytrack trackers`), or truth: the simulator's ground-truth box (control alone)");
+                  "Tracker name (default kcf-onboard; see `skytrack trackers`), or truth: the simulator's ground-truth box (control alone)");
   cmd->add_option("--tracker-config", opt->tracker_config, "YAML map of tracker parameters")->check(CLI::ExistingFile);
   cmd->add_option("--config", opt->config, "YAML of pipeline, nav and evaluation parameters")->check(CLI::ExistingFile);
   cmd->add_option("--duration", opt->duration_s, "Override the scenario's duration, seconds")->check(CLI::Range(0.1, 1e6));
