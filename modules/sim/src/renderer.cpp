@@ -6,7 +6,10 @@
 #include <EGL/eglext.h>
 #include <GL/glcorearb.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -119,10 +122,93 @@ Result<GLuint> compile_program(const char* vs_src, const char* fs_src, const cha
   return p;
 }
 
+// Meshes are drawn, cleared and read back only where their chunks can show: runs of at most this many
+// consecutive triangles whose bounding boxes touch (one tree or building is one or a few chunks; the
+// world's occluders are one mesh).
+constexpr std::size_t kChunkTriangles = 64;
+constexpr float kChunkGap_m = 0.05f;  // triangles this close to a chunk's box join it
+
+struct MeshChunk {
+  Eigen::AlignedBox3f box;  // object space
+  GLsizei first = 0, count = 0;  // indices
+};
+
 struct GpuMesh {
   GLuint vao = 0, vbo = 0, ebo = 0;
   GLsizei count = 0;
+  std::vector<MeshChunk> chunks;  // in index order, covering every triangle
 };
+
+// Window-pixel rectangle that holds every fragment of `box` under clip_from_object (pixel (u, v) at
+// window (u + 0.5, v + 0.5)), or an empty one when the box lies outside the view volume. The box is
+// clipped to the near plane z_clip >= -w_clip first, as OpenGL clips its triangles, so the projected
+// vertices of what is left bound the fragments.
+cv::Rect chunk_rect(const Eigen::Matrix4d& clip_from_object, const Eigen::AlignedBox3f& box, int W, int H) {
+  std::array<Eigen::Vector4d, 8> c;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3f p = box.corner(static_cast<Eigen::AlignedBox3f::CornerType>(i));
+    c[static_cast<std::size_t>(i)] = clip_from_object * Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+  }
+  for (int a = 0; a < 3; ++a) {
+    bool above = true, below = true;
+    for (const Eigen::Vector4d& q : c) {
+      above = above && q(a) > q(3);
+      below = below && q(a) < -q(3);
+    }
+    if (above || below) return {};
+  }
+  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+  bool any = false;
+  auto add = [&](const Eigen::Vector4d& q) {
+    if (q(3) <= 1e-9) {  // on or behind the eye (only by rounding after clipping): be conservative
+      x0 = y0 = -1e300;
+      x1 = y1 = 1e300;
+      any = true;
+      return;
+    }
+    const double x = (q(0) / q(3) + 1.0) * 0.5 * W, y = (q(1) / q(3) + 1.0) * 0.5 * H;
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+    any = true;
+  };
+  for (std::size_t i = 0; i < 8; ++i) {
+    const double di = c[i](2) + c[i](3);
+    if (di >= 0.0) add(c[i]);
+    for (std::size_t bit = 1; bit < 8; bit <<= 1) {  // the three edges from corner i to a larger index
+      const std::size_t j = i | bit;
+      if (j == i) continue;
+      const double dj = c[j](2) + c[j](3);
+      if ((di < 0.0) != (dj < 0.0)) add(c[i] + (di / (di - dj)) * (c[j] - c[i]));
+    }
+  }
+  if (!any) return {};
+  // One pixel of margin for the float matrix OpenGL uses.
+  const double lx = std::clamp(std::floor(x0) - 1.0, 0.0, static_cast<double>(W));
+  const double ly = std::clamp(std::floor(y0) - 1.0, 0.0, static_cast<double>(H));
+  const double hx = std::clamp(std::ceil(x1) + 1.0, 0.0, static_cast<double>(W));
+  const double hy = std::clamp(std::ceil(y1) + 1.0, 0.0, static_cast<double>(H));
+  return {static_cast<int>(lx), static_cast<int>(ly), static_cast<int>(hx - lx), static_cast<int>(hy - ly)};
+}
+
+// Adds r to a set of disjoint rectangles, merging it with every one it overlaps or touches.
+void add_rect(std::vector<cv::Rect>& rects, cv::Rect r) {
+  if (r.empty()) return;
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (std::size_t i = 0; i < rects.size(); ++i) {
+      const cv::Rect& q = rects[i];
+      if (r.x > q.x + q.width || q.x > r.x + r.width || r.y > q.y + q.height || q.y > r.y + r.height) continue;
+      r |= q;
+      rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(i));
+      merged = true;
+      break;
+    }
+  }
+  rects.push_back(r);
+}
 
 }  // namespace
 
@@ -145,12 +231,19 @@ struct Renderer::Impl {
   EGLContext context = EGL_NO_CONTEXT;
   EGLSurface surface = EGL_NO_SURFACE;
   GLuint fbo = 0, rb_color = 0, rb_id = 0, rb_depth = 0;
+  GLuint sky_fbo = 0, rb_sky = 0;  // 1x1: the sky colour as OpenGL stores it
   GLuint object_prog = 0;
   GLint u_clip_from_object = -1, u_world_rot = -1, u_sun_dir = -1, u_sun = -1, u_ambient = -1, u_unlit = -1, u_id = -1;
   std::vector<GpuMesh> meshes;
   detail::GroundRaster ground;  // drawn on the CPU under the objects (ground_raster.hpp says why)
   bool has_ground = false;
   std::vector<uint8_t> id_buffer;
+  // Per frame: the canvas rectangles that objects can reach (cleared and read back), and per item the
+  // index ranges of its chunks in view.
+  std::vector<cv::Rect> rects;
+  std::vector<std::pair<GLsizei, GLsizei>> ranges;  // (first index, count)
+  std::array<float, 4> sky_cached{-1.f, -1.f, -1.f, -1.f};
+  uint32_t sky_rgba = 0;
 
   bool make_current() const {
     if (eglGetCurrentContext() == context) return true;
@@ -169,8 +262,9 @@ Renderer::~Renderer() {
       glDeleteBuffers(1, &m.ebo);
     }
     glDeleteFramebuffers(1, &impl_->fbo);
-    GLuint rbs[] = {impl_->rb_color, impl_->rb_id, impl_->rb_depth};
-    glDeleteRenderbuffers(3, rbs);
+    glDeleteFramebuffers(1, &impl_->sky_fbo);
+    GLuint rbs[] = {impl_->rb_color, impl_->rb_id, impl_->rb_depth, impl_->rb_sky};
+    glDeleteRenderbuffers(4, rbs);
     glDeleteProgram(impl_->object_prog);
   }
   eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -237,6 +331,15 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, 
     return make_error(ErrorCode::kUnsupported, "renderer: the framebuffer is incomplete");
   const GLenum bufs[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
   glDrawBuffers(2, bufs);
+  glGenFramebuffers(1, &I.sky_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, I.sky_fbo);
+  glGenRenderbuffers(1, &I.rb_sky);
+  glBindRenderbuffer(GL_RENDERBUFFER, I.rb_sky);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, 1, 1);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, I.rb_sky);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    return make_error(ErrorCode::kUnsupported, "renderer: the sky framebuffer is incomplete");
+  glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
@@ -263,6 +366,26 @@ Result<int> Renderer::upload(const Mesh& mesh) {
     for (int k = 0; k < 3; ++k) data.push_back(mesh.colors[i](k));
   }
   GpuMesh g;
+  for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+    Eigen::AlignedBox3f tri;
+    for (std::size_t k = i; k < i + 3; ++k) {
+      if (mesh.indices[k] >= mesh.positions.size())
+        return make_error(ErrorCode::kInvalidArgument, "renderer: mesh index " + std::to_string(mesh.indices[k]) + " is out of range");
+      tri.extend(mesh.positions[mesh.indices[k]]);
+    }
+    if (!g.chunks.empty()) {
+      MeshChunk& c = g.chunks.back();
+      Eigen::AlignedBox3f grown = c.box;
+      grown.min().array() -= kChunkGap_m;
+      grown.max().array() += kChunkGap_m;
+      if (c.count < static_cast<GLsizei>(3 * kChunkTriangles) && grown.intersects(tri)) {
+        c.box.extend(tri);
+        c.count += 3;
+        continue;
+      }
+    }
+    g.chunks.push_back({tri, static_cast<GLsizei>(i), 3});
+  }
   glGenVertexArrays(1, &g.vao);
   glBindVertexArray(g.vao);
   glGenBuffers(1, &g.vbo);
@@ -304,11 +427,43 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
   const float sky[] = {static_cast<float>(light.sky_rgb.x()) * light_level, static_cast<float>(light.sky_rgb.y()) * light_level,
                        static_cast<float>(light.sky_rgb.z()) * light_level, 0.0f};  // alpha 0: ground or sky
   const float zero[] = {0.f, 0.f, 0.f, 0.f};
-  glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glClearBufferfv(GL_COLOR, 0, sky);
-  glClearBufferfv(GL_COLOR, 1, zero);
   const float one = 1.0f;
-  glClearBufferfv(GL_DEPTH, 0, &one);
+
+  // Where the objects can show: the rectangles of their chunks in view, and the coverage region (its id
+  // pixels are read). Only these are cleared, drawn and read back; the rest of the canvas is sky, then
+  // ground, exactly as a full clear would leave it.
+  I.rects.clear();
+  I.ranges.clear();
+  std::vector<std::size_t> range_end(items.size(), 0);
+  for (std::size_t n = 0; n < items.size(); ++n) {
+    const DrawItem& it = items[n];
+    if (it.mesh >= 0 && it.mesh < static_cast<int>(I.meshes.size())) {
+      const GpuMesh& g = I.meshes[static_cast<std::size_t>(it.mesh)];
+      const Eigen::Matrix4d clip_from_object = clip_from_world * it.T_world_object.cast<double>();
+      for (const MeshChunk& c : g.chunks) {
+        const cv::Rect r = chunk_rect(clip_from_object, c.box, width_, height_);
+        if (r.empty()) continue;
+        add_rect(I.rects, r);
+        const GLsizei first = c.first, count = c.count;
+        if (I.ranges.size() > (n == 0 ? 0 : range_end[n - 1]) && I.ranges.back().first + I.ranges.back().second == first)
+          I.ranges.back().second += count;  // consecutive chunks: one draw
+        else
+          I.ranges.emplace_back(first, count);
+      }
+    }
+    range_end[n] = I.ranges.size();
+  }
+  if (coverage != nullptr) add_rect(I.rects, target_roi_px & cv::Rect(0, 0, width_, height_));
+
+  glEnable(GL_SCISSOR_TEST);
+  for (const cv::Rect& r : I.rects) {
+    glScissor(r.x, r.y, r.width, r.height);
+    glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glClearBufferfv(GL_COLOR, 0, sky);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    glClearBufferfv(GL_DEPTH, 0, &one);
+  }
+  glDisable(GL_SCISSOR_TEST);
 
   const Eigen::Vector3f sun_dir = light.sun_dir_world.normalized().cast<float>();
   glUseProgram(I.object_prog);
@@ -317,16 +472,19 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
   glUniform1f(I.u_ambient, static_cast<float>(light.ambient));
 
   auto draw_items = [&](DrawRole role) {
-    for (const DrawItem& it : items) {
-      if (it.role != role || it.mesh < 0 || it.mesh >= static_cast<int>(I.meshes.size())) continue;
+    for (std::size_t n = 0; n < items.size(); ++n) {
+      const DrawItem& it = items[n];
+      const std::size_t r0 = n == 0 ? 0 : range_end[n - 1], r1 = range_end[n];
+      if (it.role != role || r0 == r1) continue;
       const Eigen::Matrix4f clip_from_object = (clip_from_world * it.T_world_object.cast<double>()).cast<float>();
       const Eigen::Matrix3f R = it.T_world_object.topLeftCorner<3, 3>();
       glUniformMatrix4fv(I.u_clip_from_object, 1, GL_FALSE, clip_from_object.data());  // column-major, as Eigen
       glUniformMatrix3fv(I.u_world_rot, 1, GL_FALSE, R.data());
       glUniform1f(I.u_unlit, it.unlit ? 1.0f : 0.0f);
-      const GpuMesh& g = I.meshes[static_cast<std::size_t>(it.mesh)];
-      glBindVertexArray(g.vao);
-      glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT, nullptr);
+      glBindVertexArray(I.meshes[static_cast<std::size_t>(it.mesh)].vao);
+      for (std::size_t k = r0; k < r1; ++k)
+        glDrawElements(GL_TRIANGLES, I.ranges[k].second, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(static_cast<std::uintptr_t>(I.ranges[k].first) * sizeof(uint32_t)));
     }
   };
   // Targets first, writing visible (R) and present (G); then everything else writes R only.
@@ -339,9 +497,26 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
 
   glBindVertexArray(0);
 
+  // The sky as OpenGL stores the clear colour (1x1 clear and read-back, when the colour changes).
+  if (!std::equal(sky, sky + 4, I.sky_cached.begin())) {
+    glBindFramebuffer(GL_FRAMEBUFFER, I.sky_fbo);
+    glViewport(0, 0, 1, 1);
+    glClearBufferfv(GL_COLOR, 0, sky);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, &I.sky_rgba);
+    std::copy(sky, sky + 4, I.sky_cached.begin());
+    glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
+    glViewport(0, 0, width_, height_);
+  }
   rgba_out.create(height_, width_, CV_8UC4);
+  CV_Assert(rgba_out.isContinuous());
+  auto* px = reinterpret_cast<uint32_t*>(rgba_out.data);
+  std::fill(px, px + static_cast<std::size_t>(width_) * height_, I.sky_rgba);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rgba_out.data);
+  glPixelStorei(GL_PACK_ROW_LENGTH, width_);
+  for (const cv::Rect& r : I.rects)
+    glReadPixels(r.x, r.y, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba_out.ptr(r.y, r.x));
+  glPixelStorei(GL_PACK_ROW_LENGTH, 0);
   if (I.has_ground) {
     const double up_dot_sun = std::max(0.0, -light.sun_dir_world.normalized().z());
     I.ground.draw(clip_from_world, static_cast<float>(light.ambient + light.sun * up_dot_sun), rgba_out);
