@@ -202,6 +202,78 @@ TEST(Renderer, OccluderHidesTargetInCoverage) {
   EXPECT_EQ(behind.visible_px, open.visible_px);
 }
 
+// The renderer clears, draws and reads back only where objects can show (rectangles of mesh chunks,
+// clipped to the near plane): every pixel whose ray meets an object must still show it, and no other
+// pixel may, with boxes in one mesh in front of, beside, across and behind the camera.
+TEST(Renderer, ObjectsShowWhereverTheirRaysHit) {
+  Scene s = make_scene(320, 240);
+  ASSERT_NE(s.renderer, nullptr);
+  struct Box {
+    Vec3 centre, size;
+  };
+  const std::vector<Box> boxes = {
+      {{4.0, -3.0, -1.0}, {30.0, 1.0, 2.0}},  // along the view axis, from behind the camera to far ahead
+      {{6.0, 2.0, -0.5}, {0.5, 0.5, 3.0}},    // ahead, right
+      {{-3.0, 0.0, -1.0}, {1.0, 1.0, 1.0}},   // behind the camera
+      {{2.0, 0.0, 1.2}, {2.0, 6.0, 0.4}},     // ahead, below, across the whole width
+      {{40.0, -9.0, -4.0}, {1.0, 1.0, 8.0}},  // far, left
+  };
+  Mesh mesh;
+  for (const Box& b : boxes) {
+    Eigen::Affine3f T = Eigen::Affine3f::Identity();
+    T.translation() = b.centre.cast<float>();
+    mesh.append(make_box(b.size.cast<float>(), Vec3f(0.8f, 0.6f, 0.4f)), T);
+  }
+  auto id = s.renderer->upload(mesh);
+  ASSERT_TRUE(id.ok());
+  DrawItem item;
+  item.mesh = *id;
+  // Camera at 1 m height looking north (optical z = north), slightly down.
+  const Mat3 R_world_cam = rotation_from_ypr(0.05, -0.1, 0.0) * (Mat3() << 0, 0, 1, 1, 0, 0, 0, 1, 0).finished();
+  const Pose3 T_world_cam(R_world_cam, Vec3(0, 0, -1));
+  Lighting light;
+  light.sky_rgb = Vec3(0.2, 0.4, 0.8);
+  cv::Mat rgba;
+  ASSERT_TRUE(s.renderer->render(clip_from_world(s.camera, T_world_cam), {item}, light, {}, rgba, nullptr).ok());
+  // Does the ray through pixel (u, v) meet a box grown (margin > 0) or shrunk (margin < 0) by `margin`?
+  auto hits = [&](int u, int v, double margin) {
+    const Vec3 o = T_world_cam.translation();
+    const Vec3 ray_cam = s.camera.unproject(Vec2(u, v));  // unit length
+    const Vec3 d = R_world_cam * ray_cam;
+    for (const Box& b : boxes) {
+      double t0 = 0.1 / ray_cam.z(), t1 = 500.0 / ray_cam.z();  // the near and far planes of clip_from_world
+      for (int a = 0; a < 3 && t0 <= t1; ++a) {
+        const double lo = b.centre(a) - 0.5 * b.size(a) - margin, hi = b.centre(a) + 0.5 * b.size(a) + margin;
+        if (std::abs(d(a)) < 1e-12) {
+          if (o(a) < lo || o(a) > hi) t0 = 2.0 * t1;
+          continue;
+        }
+        const double ta = (lo - o(a)) / d(a), tb = (hi - o(a)) / d(a);
+        t0 = std::max(t0, std::min(ta, tb));
+        t1 = std::min(t1, std::max(ta, tb));
+      }
+      if (t0 <= t1) return true;
+    }
+    return false;
+  };
+  int object_px = 0, sky_px = 0;
+  const cv::Vec4b sky = rgba.at<cv::Vec4b>(0, 319);  // the top right corner sees sky
+  for (int v = 0; v < rgba.rows; ++v)
+    for (int u = 0; u < rgba.cols; ++u) {
+      const cv::Vec4b p = rgba.at<cv::Vec4b>(v, u);
+      if (hits(u, v, -0.03)) {
+        ++object_px;
+        EXPECT_EQ(p[3], 255) << "object missing at pixel " << u << ", " << v;
+      } else if (!hits(u, v, 0.03)) {
+        ++sky_px;
+        EXPECT_EQ(p, sky) << "not sky at pixel " << u << ", " << v;
+      }
+    }
+  EXPECT_GT(object_px, 320 * 240 / 10);
+  EXPECT_GT(sky_px, 320 * 240 / 5);
+  EXPECT_EQ(sky[3], 0);
+}
+
 TEST(Renderer, RejectsBadInput) {
   EXPECT_FALSE(Renderer::create(0, 10).ok());
   Scene s = make_scene(32, 32);
