@@ -6,6 +6,10 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 namespace skytrack::sim {
 
 namespace {
@@ -175,6 +179,34 @@ SKYTRACK_SIM_CLONES void noise_row(const NoiseRow& r) {
   for (int i = 0; i < n; ++i) out[i] = noise_value(in[i], z[i], gain, var0, var_per_dn, z_unit);
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SKYTRACK_NOISE_AVX512 1
+// The same operations, 16 bytes at a time, written out: GCC's vectorisation of the loop above spends
+// much of its time on comparison masks (0.26 -> 0.19 ms a frame here; an AVX2 version written the same
+// way gains nothing). min/max give `a < b ? a : b` here: there is no NaN.
+// (GCC 12's AVX-512 conversion intrinsics trip -Wmaybe-uninitialized on their own undefined operand.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+__attribute__((target("avx512f"))) void noise_row_avx512(const NoiseRow& r) {
+  const __m512 gain = _mm512_set1_ps(r.gain), var0 = _mm512_set1_ps(r.var0), var_per_dn = _mm512_set1_ps(r.var_per_dn);
+  const __m512 z_unit = _mm512_set1_ps(r.z_unit), magic = _mm512_set1_ps(kRoundMagic);
+  const __m512 zero = _mm512_setzero_ps(), c255 = _mm512_set1_ps(255.0f);
+  int i = 0;
+  for (; i + 16 <= r.n; i += 16) {
+    const __m512 x = _mm512_cvtepi32_ps(_mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(r.in + i))));
+    const __m512 zf = _mm512_cvtepi32_ps(_mm512_cvtepi8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(r.z + i))));
+    __m512 e = _mm512_sub_ps(_mm512_add_ps(_mm512_mul_ps(x, gain), magic), magic);
+    e = _mm512_min_ps(e, c255);
+    const __m512 sd = _mm512_sqrt_ps(_mm512_add_ps(var0, _mm512_mul_ps(var_per_dn, e)));
+    __m512 o = _mm512_sub_ps(_mm512_add_ps(_mm512_add_ps(e, _mm512_mul_ps(sd, _mm512_mul_ps(zf, z_unit))), magic), magic);
+    o = _mm512_min_ps(_mm512_max_ps(o, zero), c255);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(r.out + i), _mm512_cvtepi32_epi8(_mm512_cvttps_epi32(o)));
+  }
+  for (; i < r.n; ++i) r.out[i] = noise_value(r.in[i], r.z[i], r.gain, r.var0, r.var_per_dn, r.z_unit);
+}
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace
 
 void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index,
@@ -197,11 +229,16 @@ void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams&
              static_cast<float>(noise.read_sigma_dn * noise.read_sigma_dn),
              static_cast<float>(noise.shot_gain_dn),
              static_cast<float>(1.0 / kZScale)};
+  void (*row)(const NoiseRow&) = &noise_row;
+#if defined(SKYTRACK_NOISE_AVX512)
+  static const bool avx512 = __builtin_cpu_supports("avx512f");
+  if (avx512) row = &noise_row_avx512;
+#endif
   for (int y = 0; y < rgba.rows; ++y) {
     r.in = bgr_.ptr<uint8_t>(y);
     r.z = plane.ptr<int8_t>(y + oy) + 3 * ox;
     r.out = bgr_out.ptr<uint8_t>(y);
-    noise_row(r);
+    row(r);
   }
 }
 
