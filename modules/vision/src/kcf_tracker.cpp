@@ -163,6 +163,7 @@ Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   evidence_model_.learn(frame, last_box_px_, 1.0);
   evidence_ = evidence_average_ = evidence_model_.evidence(frame, last_box_px_);
   low_evidence_frames_ = 0;
+  reference_peak_ = 0.0;
   hint_ = {};
   search_centre_px_ = centre_px_;
   sweep_index_ = 0;
@@ -419,6 +420,7 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
     centre_px_ = best.centre_px;
     velocity_px_ = {};
     peak_average_ = best.peak;
+    if (!params_.keep_reference_peak) reference_peak_ = best.peak;
     low_evidence_frames_ = 0;
     last_box_px_ = box;
     out.box_px = box;
@@ -443,7 +445,7 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
     const cv::Rect2d box = box_at(d.centre_px, scale_);
     const bool sudden_drop = peak_average_ > 0.0 && d.peak < params_.relative_loss_factor * peak_average_;
     // Occlusion by colour: the target's colours leave the box (see the header).
-    const bool evidence_checks = colour_checks_active() && (peak_average_ <= 0.0 || d.peak < params_.occlusion_peak_factor * peak_average_);
+    const bool evidence_checks = colour_checks_active() && (reference_peak_ <= 0.0 || d.peak < params_.occlusion_peak_factor * reference_peak_);
     evidence_ = evidence_model_.evidence(frame, box);
     const bool evidence_low = evidence_checks && evidence_ < params_.occlusion_evidence_factor * evidence_average_;
     low_evidence_frames_ = evidence_low ? low_evidence_frames_ + 1 : 0;
@@ -469,8 +471,11 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
         }
       }
     } else {
-      if (!hold)
-        peak_average_ = peak_average_ > 0.0 ? (1.0 - params_.peak_average_rate) * peak_average_ + params_.peak_average_rate * d.peak : d.peak;
+      if (!hold) {
+        const double a = params_.peak_average_rate;
+        peak_average_ = peak_average_ > 0.0 ? (1.0 - a) * peak_average_ + a * d.peak : d.peak;
+        reference_peak_ = reference_peak_ > 0.0 ? (1.0 - a) * reference_peak_ + a * d.peak : d.peak;
+      }
       cv::Point2d found = d.centre_px;
       if (params_.colour_recentre_weight > 0.0 && colour_checks_active() && !hold) {
         // A partial occlusion can leave the filter half on the occluder: the target's colours say where it is.
@@ -573,12 +578,11 @@ void register_kcf_trackers(TrackerRegistry& registry) {
                      make("kcf-no-evidence", no_evidence));
   YAML::Node onboard(YAML::NodeType::Map);
   onboard["colour_recentre_weight"] = 0.15;
-  onboard["template_size_px"] = 64;
-  onboard["scale"]["scale_count"] = 9;
+  onboard["keep_reference_peak"] = true;
   (void)registry.add("kcf-onboard",
-                     "kcf for the onboard closed loop (skytrack sim's default): re-centres the box on the target's colours "
-                     "(no drift after partial occlusions), with a 64 px template and 9 scales for the loop's time budget; "
-                     "below kcf on the tiny drones of the real sequences (docs/BENCHMARKS.md)",
+                     "kcf for the onboard closed loop (skytrack sim's default): also re-centres the box on the target's "
+                     "colours and keeps the occlusion check's reference peak through a re-detection, which stop the "
+                     "drift after partial occlusions; below kcf on the real sequences (docs/BENCHMARKS.md)",
                      make("kcf-onboard", onboard));
   YAML::Node paper(YAML::NodeType::Map);
   paper["colour_features"] = false;

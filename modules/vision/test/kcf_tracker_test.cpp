@@ -384,7 +384,6 @@ TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
   auto onboard = registry.create("kcf-onboard");
   ASSERT_TRUE(onboard.ok());
   EXPECT_GT(dynamic_cast<KcfTracker*>(onboard->get())->params().colour_recentre_weight, 0.0);
-  EXPECT_EQ(dynamic_cast<KcfTracker*>(onboard->get())->params().template_size_px, 64);
   auto t = registry.create("kcf", YAML::Load("{loss_threshold: 0.2, uncertain_threshold: 0.3, motion: {diff_threshold: 20}}"));
   ASSERT_TRUE(t.ok()) << t.error().message;
   EXPECT_EQ((*t)->name(), "kcf");

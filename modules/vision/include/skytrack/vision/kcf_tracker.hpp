@@ -48,7 +48,9 @@
 // runs only while the average reaches min_colour_evidence, i.e. when the target's colours set it
 // apart from its surroundings (not for a grey target on grey ground), and acts only while the response
 // peak also fell under occlusion_peak_factor times its running average (which stops adapting while
-// nothing learns): an occluder coming in lowers both, spray or a change of light around the target
+// nothing learns; with keep_reference_peak it is not restarted by a re-detection either, so that a
+// target re-acquired half behind a tree does not let the filter settle on the tree, at the price of
+// false losses after re-detections on the real sequences, hence on only in kcf-onboard): an occluder coming in lowers both, spray or a change of light around the target
 // only its colours.
 // Hints (Tracker::hint_next, from the onboard estimator and the camera geometry): a position hint
 // replaces the camera-motion-carried last position as the centre of the re-detection search; a scale
@@ -123,6 +125,7 @@ struct KcfParams {
   double occlusion_hold_factor = 0.6;  // under this x the average nothing learns and the status is uncertain; skytrack
   double min_colour_evidence = 0.15; // the colour checks run only while the average evidence reaches this; skytrack
   double occlusion_peak_factor = 0.85;  // ... and act only while the response peak is under this x its running average (1: always)
+  bool keep_reference_peak = false;  // that average survives a re-detection (else it restarts at the candidate's peak); skytrack
   double redetect_evidence_factor = 0.25; // re-detection candidates need this x the average evidence (when the checks run)
   double redetect_evidence_pass = 1.0; // ... and with this x the average they pass the histogram check (redetect_colour_factor) too (0: never)
   double colour_evidence_rate = 0.02;  // learning rate of the evidence model (target and surroundings) while tracking
@@ -178,6 +181,7 @@ struct KcfParams {
     v.field("occlusion_hold_factor", occlusion_hold_factor, 0.0, 1.0);
     v.field("min_colour_evidence", min_colour_evidence, 0.0, 1.0);
     v.field("occlusion_peak_factor", occlusion_peak_factor, 0.0, 1e3);
+    v.field("keep_reference_peak", keep_reference_peak);
     v.field("redetect_evidence_factor", redetect_evidence_factor, 0.0, 2.0);
     v.field("redetect_evidence_pass", redetect_evidence_pass, 0.0, 100.0);
     v.field("colour_evidence_rate", colour_evidence_rate, 0.0, 1.0);
@@ -270,6 +274,8 @@ class KcfTracker final : public Tracker {
   double evidence_ = 0.0;             // the last box's evidence
   double evidence_average_ = 0.0;     // its running average while tracking
   int low_evidence_frames_ = 0;       // frames in a row under occlusion_evidence_factor x the average
+  double reference_peak_ = 0.0;       // running average of the peak like peak_average_, kept through a
+                                      // re-detection with keep_reference_peak
   TrackHint hint_;                    // the hint for the next frame
 
   // Model and constants.
@@ -284,10 +290,11 @@ class KcfTracker final : public Tracker {
   cv::Mat patch_, grey_patch_, hog_, windowed_, zf_, xf_, kf_, xyf_, xy_, k_, alphaf_, response_, best_response_, product_;
 };
 
-// Registers `kcf` (everything on) and `kcf-paper`, the ablation baseline: the paper's KCF (fHOG
-// only, cosine window, no scale, search at the last position only) with seed 000's loss detection
-// and re-detection by plain frame differencing (no camera-motion compensation). Both take a
-// KcfParams YAML map (for kcf-paper, over its own defaults).
+// Registers `kcf` (the defaults above), `kcf-onboard` (kcf with colour_recentre_weight 0.15 and
+// keep_reference_peak, the closed loop's tracker), `kcf-no-evidence` (kcf without the colour occlusion check) and `kcf-paper`,
+// the ablation baseline: the paper's KCF (fHOG only, cosine window, no scale, search at the last
+// position only) with seed 000's loss detection and re-detection by plain frame differencing (no
+// camera-motion compensation). Each takes a KcfParams YAML map over its own defaults.
 void register_kcf_trackers(TrackerRegistry& registry);
 
 }  // namespace skytrack::vision
