@@ -1,5 +1,7 @@
 #include "skytrack/pipeline/pipeline.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -178,7 +180,27 @@ Result<FrameOutput> Pipeline::process_frame(const FrameInput& frame, Timestamp t
     if (auto pred = imm_.predicted(frame.t_capture)) {
       vision::TrackHint hint;
       if (phase_ == TrackPhase::kLost) {
-        if (auto uv = project_to_image(pred->p_world_m(), params_.target_height_m, frame.nav)) hint.centre_px = cv::Point2d(uv->x(), uv->y());
+        if (auto uv = project_to_image(pred->p_world_m(), params_.target_height_m, frame.nav)) {
+          hint.centre_px = cv::Point2d(uv->x(), uv->y());
+          // The gate: the prediction's position ellipse at redetect_gate_sigma (at least
+          // redetect_gate_min_m), its axis ends projected into the frame; the farthest is the radius.
+          if (params_.redetect_gate_sigma > 0.0) {
+            const int i = estimation::state_index(0, 0);
+            const Eigen::SelfAdjointEigenSolver<Mat2> eig(pred->P.block<2, 2>(i, i));
+            double radius = 0.0;
+            bool all_projected = true;
+            for (int axis = 0; axis < 2; ++axis) {
+              const double half_m = std::max(params_.redetect_gate_min_m,
+                                              params_.redetect_gate_sigma * std::sqrt(std::max(0.0, eig.eigenvalues()(axis))));
+              for (const double sign : {-1.0, 1.0}) {
+                const Vec2 end = pred->p_world_m() + sign * half_m * eig.eigenvectors().col(axis);
+                if (auto e = project_to_image(end, params_.target_height_m, frame.nav)) radius = std::max(radius, (*e - *uv).norm());
+                else all_projected = false;
+              }
+            }
+            if (all_projected) hint.radius_px = radius;
+          }
+        }
       }
       if (selection_height_px_) {
         if (auto h = projected_height_px(pred->p_world_m(), frame.nav)) hint.scale = *h / *selection_height_px_;

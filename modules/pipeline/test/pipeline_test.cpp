@@ -255,6 +255,10 @@ TEST(Pipeline, HintsTheTrackerWithTheRangeScaleAndWhileLostWithThePredictedPosit
   const Vec2 truth = *sc.pixel_of(target_at(t_last), sc.nav(t_last, g));
   EXPECT_NEAR(sc.hints.back().centre_px->x, truth.x(), 2.0);
   EXPECT_NEAR(sc.hints.back().centre_px->y, truth.y(), 2.0);
+  // The gate: the prediction's 1.5-sigma ellipse (at least 1.5 m) projected: tens of pixels at 14 m.
+  ASSERT_TRUE(sc.hints.back().radius_px.has_value());
+  EXPECT_GT(*sc.hints.back().radius_px, 5.0);
+  EXPECT_LT(*sc.hints.back().radius_px, 300.0);
 
   sc.params.hint_tracker = false;
   sc.hints.clear();

@@ -395,7 +395,9 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
     const double evidence = evidence_checks ? evidence_model_.evidence(frame, box) : 0.0;
     const bool evidence_backed = evidence_checks && params_.redetect_evidence_pass > 0.0 &&
                                  evidence >= params_.redetect_evidence_pass * evidence_average_;
-    const bool qualifies = d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction &&
+    // The estimator's gate: a window far outside where the prediction can be is not the target.
+    const bool in_gate = !hint_.centre_px || !hint_.radius_px || cv::norm(d.centre_px - *hint_.centre_px) <= *hint_.radius_px;
+    const bool qualifies = in_gate && d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction &&
                            (params_.redetect_colour_factor <= 0.0 || evidence_backed ||
                             colour_model_.score(frame, box) >= params_.redetect_colour_factor * colour_score_average_) &&
                            (!evidence_checks || evidence >= params_.redetect_evidence_factor * evidence_average_);

@@ -304,7 +304,7 @@ TEST(KcfTracker, PositionHintCentresTheSearchWhileLost) {
     if (where == 2) object.copyTo(f(cv::Rect(300, 160, 36, 30)));
     return f;
   };
-  auto run = [&](bool with_hint) {
+  auto run = [&](bool with_hint, std::optional<double> radius_px = std::nullopt) {
     KcfParams p;
     p.max_candidates = 1;
     KcfTracker kcf(p);
@@ -312,7 +312,7 @@ TEST(KcfTracker, PositionHintCentresTheSearchWhileLost) {
     for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(0))->status, TrackStatus::kLost);
     EXPECT_EQ(kcf.update(frame(1))->status, TrackStatus::kLost);
     for (int k = 0; k < 5; ++k) {
-      if (with_hint) kcf.hint_next(TrackHint{cv::Point2d(300 + 18 + 6, 160 + 15 - 4), std::nullopt});
+      if (with_hint) kcf.hint_next(TrackHint{cv::Point2d(300 + 18 + 6, 160 + 15 - 4), std::nullopt, radius_px});
       auto r = kcf.update(frame(2));
       if (r->status != TrackStatus::kLost) return iou(r->box_px, cv::Rect2d(300, 160, 36, 30));
     }
@@ -320,6 +320,8 @@ TEST(KcfTracker, PositionHintCentresTheSearchWhileLost) {
   };
   EXPECT_LT(run(false), 0.0) << "without the hint the search stays at the last place";
   EXPECT_GT(run(true), 0.7);
+  EXPECT_GT(run(true, 20.0), 0.7) << "the target is 7 px from the hint, inside a 20 px gate";
+  EXPECT_LT(run(true, 3.0), 0.0) << "outside a 3 px gate nothing re-acquires";
 }
 
 TEST(KcfTracker, AcceptsGreyAndBgrAndExposesTheResponse) {

@@ -17,7 +17,9 @@
 // at the IMM-EKF's prediction for lost_predict_max_s, so that a target walking out of a passage appears
 // in the image where the re-detection looks; lost_gimbal = hold freezes it. Before each frame the tracker
 // gets a hint (hint_tracker, ours): while lost, the prediction projected into the frame, so that its
-// re-detection searches there rather than around the last position; always, the size the range
+// re-detection searches there rather than around the last position, and the prediction's ellipse at
+// redetect_gate_sigma projected as a gate (a window on an occluder's roof 100 px above the hidden
+// target passes every image test); always, the size the range
 // predicts (projected_height_px at the prediction over that at the selection), which keeps a tracker's
 // scale from growing onto the ground around a small target.
 //
@@ -79,6 +81,8 @@ struct PipelineParams {
   double lost_gimbal_gain_1_s = 3.0;  // pointing gain towards the prediction; (rad/s)/rad (ours)
   bool hover_when_lost = true;        // seed 000 III-B; false: keep following the prediction for lost_predict_max_s
   bool hint_tracker = true;           // give the tracker the predicted position (while lost) and size (always) in each frame (ours)
+  double redetect_gate_sigma = 1.5;   // while lost, the position hint's radius: the prediction's ellipse at this many sigma, projected (0: none); ours, tuned
+  double redetect_gate_min_m = 1.5;   // ... widened to at least this on the ground; m (ours)
   template <class V>
   void visit(V& v) {
     v.section("geolocation", geolocation);
@@ -100,6 +104,8 @@ struct PipelineParams {
     v.field("lost_gimbal_gain_1_s", lost_gimbal_gain_1_s, 0.0, 100.0);
     v.field("hover_when_lost", hover_when_lost);
     v.field("hint_tracker", hint_tracker);
+    v.field("redetect_gate_sigma", redetect_gate_sigma, 0.0, 100.0);
+    v.field("redetect_gate_min_m", redetect_gate_min_m, 0.0, 1e4);
   }
 };
 

@@ -53,7 +53,8 @@
 // false losses after re-detections on the real sequences, hence on only in kcf-onboard): an occluder coming in lowers both, spray or a change of light around the target
 // only its colours.
 // Hints (Tracker::hint_next, from the onboard estimator and the camera geometry): a position hint
-// replaces the camera-motion-carried last position as the centre of the re-detection search; a scale
+// replaces the camera-motion-carried last position as the centre of the re-detection search, and with
+// a radius only candidates within it of the centre can re-acquire; a scale
 // hint (the size the range predicts) sets the size of re-detection candidates and, while tracking,
 // keeps the scale within scale_hint_max_ratio of it and pulls it there by scale_hint_weight a frame:
 // on a textured ground the scale filter can grow the box to several times the target, after which

@@ -37,6 +37,7 @@ struct TrackOutput {
 struct TrackHint {
   std::optional<cv::Point2d> centre_px;  // where the target's box centre is expected, image px
   std::optional<double> scale;           // its expected size over its size at init (from the range), > 0
+  std::optional<double> radius_px;       // with centre_px: the target is within this distance of it, image px
 };
 
 class Tracker {
