@@ -571,7 +571,8 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   YAML::Node none(YAML::NodeType::Map);
   (void)registry.add("kcf",
                      "skytrack KCF (Henriques TPAMI 2015): fHOG + colour, Gaussian kernel, sub-cell peak, DSST scale, seed-000 "
-                     "loss detection and frame-difference re-detection with camera-motion compensation",
+                     "loss detection with a colour-evidence occlusion check, and frame-difference re-detection with "
+                     "camera-motion compensation",
                      make("kcf", none));
   YAML::Node no_evidence(YAML::NodeType::Map);
   no_evidence["occlusion_evidence_factor"] = 0.0;
