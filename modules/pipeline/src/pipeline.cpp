@@ -159,6 +159,45 @@ control::GimbalCommand Pipeline::point_at_prediction(Timestamp t_now, const NavS
   return cmd;
 }
 
+// What the IMM-EKF's prediction and the camera geometry expect in this frame (ours; seed 000's tracker
+// works from the image alone): while lost, where the target is (its re-detection then searches where a
+// target that walked on behind an occluder comes out, not around the last position) and within which
+// radius; always, how big it is (the projected height at the predicted range, over that at the
+// selection), so that the tracker's scale stays true to the range.
+std::optional<vision::TrackHint> Pipeline::tracker_hint(const FrameInput& frame) const {
+  if (!estimate_recent(frame.t_capture)) return std::nullopt;
+  auto pred = imm_.predicted(frame.t_capture);
+  if (!pred) return std::nullopt;
+  vision::TrackHint hint;
+  if (phase_ == TrackPhase::kLost) {
+    if (auto uv = project_to_image(pred->p_world_m(), params_.target_height_m, frame.nav)) {
+      hint.centre_px = cv::Point2d(uv->x(), uv->y());
+      // The gate: the prediction's position ellipse at redetect_gate_sigma (at least
+      // redetect_gate_min_m), its axis ends projected into the frame; the farthest is the radius.
+      if (params_.redetect_gate_sigma > 0.0) {
+        const int i = estimation::state_index(0, 0);
+        const Eigen::SelfAdjointEigenSolver<Mat2> eig(pred->P.block<2, 2>(i, i));
+        double radius = 0.0;
+        bool all_projected = true;
+        for (int axis = 0; axis < 2; ++axis) {
+          const double half_m = std::max(params_.redetect_gate_min_m,
+                                          params_.redetect_gate_sigma * std::sqrt(std::max(0.0, eig.eigenvalues()(axis))));
+          for (const double sign : {-1.0, 1.0}) {
+            const Vec2 end = pred->p_world_m() + sign * half_m * eig.eigenvectors().col(axis);
+            if (auto e = project_to_image(end, params_.target_height_m, frame.nav)) radius = std::max(radius, (*e - *uv).norm());
+            else all_projected = false;
+          }
+        }
+        if (all_projected) hint.radius_px = radius;
+      }
+    }
+  }
+  if (selection_height_px_) {
+    if (auto h = projected_height_px(pred->p_world_m(), frame.nav)) hint.scale = *h / *selection_height_px_;
+  }
+  return hint;
+}
+
 Result<FrameOutput> Pipeline::process_frame(const FrameInput& frame, Timestamp t_now, const NavState& nav_now) {
   if (phase_ == TrackPhase::kIdle)
     return make_error(ErrorCode::kFailedPrecondition, "Pipeline::process_frame: no target selected yet");
@@ -171,42 +210,8 @@ Result<FrameOutput> Pipeline::process_frame(const FrameInput& frame, Timestamp t
   have_frame_ = true;
   last_frame_t_ = frame.t_capture;
 
-  // Tell the tracker what the IMM-EKF's prediction and the camera geometry expect in this frame (ours;
-  // seed 000's tracker works from the image alone): while lost, where the target is (its re-detection
-  // then searches where a target that walked on behind an occluder comes out, not around the last
-  // position); always, how big it is (the projected height at the predicted range, over that at the
-  // selection), so that the tracker's scale stays true to the range.
-  if (params_.hint_tracker && estimate_recent(frame.t_capture)) {
-    if (auto pred = imm_.predicted(frame.t_capture)) {
-      vision::TrackHint hint;
-      if (phase_ == TrackPhase::kLost) {
-        if (auto uv = project_to_image(pred->p_world_m(), params_.target_height_m, frame.nav)) {
-          hint.centre_px = cv::Point2d(uv->x(), uv->y());
-          // The gate: the prediction's position ellipse at redetect_gate_sigma (at least
-          // redetect_gate_min_m), its axis ends projected into the frame; the farthest is the radius.
-          if (params_.redetect_gate_sigma > 0.0) {
-            const int i = estimation::state_index(0, 0);
-            const Eigen::SelfAdjointEigenSolver<Mat2> eig(pred->P.block<2, 2>(i, i));
-            double radius = 0.0;
-            bool all_projected = true;
-            for (int axis = 0; axis < 2; ++axis) {
-              const double half_m = std::max(params_.redetect_gate_min_m,
-                                              params_.redetect_gate_sigma * std::sqrt(std::max(0.0, eig.eigenvalues()(axis))));
-              for (const double sign : {-1.0, 1.0}) {
-                const Vec2 end = pred->p_world_m() + sign * half_m * eig.eigenvectors().col(axis);
-                if (auto e = project_to_image(end, params_.target_height_m, frame.nav)) radius = std::max(radius, (*e - *uv).norm());
-                else all_projected = false;
-              }
-            }
-            if (all_projected) hint.radius_px = radius;
-          }
-        }
-      }
-      if (selection_height_px_) {
-        if (auto h = projected_height_px(pred->p_world_m(), frame.nav)) hint.scale = *h / *selection_height_px_;
-      }
-      tracker_->hint_next(hint);
-    }
+  if (params_.hint_tracker) {
+    if (auto hint = tracker_hint(frame)) tracker_->hint_next(*hint);
   }
   auto track = tracker_->update(frame.image);
   if (!track) return track.error();

@@ -18,6 +18,11 @@ int colour_bin(const cv::Mat& image, int x, int y) {
   return image.at<unsigned char>(y, x) / (256 / kGreyBins);
 }
 
+// Grid step that samples at most max_samples pixels of region.
+int sample_step(const cv::Rect& region, int max_samples) {
+  return std::max(1, int(std::ceil(std::sqrt(double(region.area()) / max_samples))));
+}
+
 int bin_count(const cv::Mat& image) { return image.channels() == 3 ? kColourBins * kColourBins * kColourBins : kGreyBins; }
 
 cv::Rect clip(const cv::Rect2d& r, const cv::Mat& image) {
@@ -38,7 +43,7 @@ int ColourModel::bin(const cv::Mat& image, int x, int y) const { return colour_b
 void ColourModel::histogram(const cv::Mat& image, const cv::Rect& region, std::vector<double>& out) const {
   out.assign(std::size_t(bin_count(image)), 0.0);
   if (region.empty()) return;
-  const int step = std::max(1, int(std::ceil(std::sqrt(double(region.area()) / max_samples_))));
+  const int step = sample_step(region, max_samples_);
   double n = 0.0;
   for (int y = region.y; y < region.y + region.height; y += step)
     for (int x = region.x; x < region.x + region.width; x += step) {
@@ -83,7 +88,7 @@ void ColourEvidence::reset() {
 void ColourEvidence::count(const cv::Mat& image, const cv::Rect& region, const cv::Rect& hole, std::vector<double>& out) const {
   out.assign(std::size_t(bin_count(image)), 0.0);
   if (region.empty()) return;
-  const int step = std::max(1, int(std::ceil(std::sqrt(double(region.area()) / max_samples_))));
+  const int step = sample_step(region, max_samples_);
   const double weight = double(step) * step;
   for (int y = region.y; y < region.y + region.height; y += step) {
     const bool row_in_hole = y >= hole.y && y < hole.y + hole.height;
@@ -117,7 +122,7 @@ double ColourEvidence::evidence(const cv::Mat& image, const cv::Rect2d& box) con
   if (target_.empty() || channels_ != image.channels()) return 0.0;
   const cv::Rect b = clip(box, image);
   if (b.empty()) return 0.0;
-  const int step = std::max(1, int(std::ceil(std::sqrt(double(b.area()) / max_samples_))));
+  const int step = sample_step(b, max_samples_);
   double sum = 0.0;
   int n = 0;
   for (int y = b.y; y < b.y + b.height; y += step)
@@ -139,7 +144,7 @@ std::optional<cv::Point2d> ColourEvidence::centroid(const cv::Mat& image, const 
   if (target_.empty() || channels_ != image.channels()) return std::nullopt;
   const cv::Rect b = clip(box, image);
   if (b.empty()) return std::nullopt;
-  const int step = std::max(1, int(std::ceil(std::sqrt(double(b.area()) / max_samples_))));
+  const int step = sample_step(b, max_samples_);
   double sw = 0.0, sx = 0.0, sy = 0.0;
   for (int y = b.y; y < b.y + b.height; y += step)
     for (int x = b.x; x < b.x + b.width; x += step) {

@@ -169,6 +169,8 @@ class Pipeline {
   [[nodiscard]] control::GimbalCommand point_at_prediction(Timestamp t_now, const NavState& nav_now) const;
   // The world point p_world_m, height_m above the ground, in the image of a camera at nav; none behind it.
   [[nodiscard]] std::optional<Vec2> project_to_image(const Vec2& p_world_m, double height_m, const NavState& nav) const;
+  // The tracker's hint for this frame (see the header comment); none without a recent estimate.
+  [[nodiscard]] std::optional<vision::TrackHint> tracker_hint(const FrameInput& frame) const;
   // Image length of a vertical target (ground to 2 x target_height_m) standing at p_world_m, px.
   [[nodiscard]] std::optional<double> projected_height_px(const Vec2& p_world_m, const NavState& nav) const;
   [[nodiscard]] bool estimate_recent(Timestamp t) const;
