@@ -1,5 +1,8 @@
 #include "skytrack/vision/fft.hpp"
 
+#include <complex>
+#include <vector>
+
 #include "skytrack/core/check.hpp"
 
 namespace skytrack::vision::fft {
@@ -80,5 +83,23 @@ double energy(const cv::Mat& spectrum) {
 }
 
 int optimal_size(int n) { return cv::getOptimalDFTSize(n); }
+
+void translate(const cv::Mat& spectra, int plane_rows, double dx, double dy, cv::Mat& out) {
+  SKYTRACK_CHECK(spectra.type() == CV_32FC2 && plane_rows > 0 && spectra.rows % plane_rows == 0,
+                 "fft::translate: CV_32FC2 spectra of whole planes expected");
+  SKYTRACK_CHECK(out.data != spectra.data, "fft::translate: out must not alias the input");
+  const int H = plane_rows, W = spectra.cols;
+  auto signed_freq = [](int i, int n) { return i > n / 2 ? i - n : i; };
+  std::vector<std::complex<float>> ramp_x(static_cast<std::size_t>(W)), ramp_y(static_cast<std::size_t>(H));
+  for (int c = 0; c < W; ++c) ramp_x[static_cast<std::size_t>(c)] = std::polar(1.0f, static_cast<float>(2.0 * CV_PI * signed_freq(c, W) * dx / W));
+  for (int r = 0; r < H; ++r) ramp_y[static_cast<std::size_t>(r)] = std::polar(1.0f, static_cast<float>(2.0 * CV_PI * signed_freq(r, H) * dy / H));
+  out.create(spectra.size(), CV_32FC2);
+  for (int row = 0; row < spectra.rows; ++row) {
+    const auto* in = spectra.ptr<std::complex<float>>(row);
+    auto* o = out.ptr<std::complex<float>>(row);
+    const std::complex<float> ry = ramp_y[static_cast<std::size_t>(row % H)];
+    for (int c = 0; c < W; ++c) o[c] = in[c] * (ramp_x[static_cast<std::size_t>(c)] * ry);
+  }
+}
 
 }  // namespace skytrack::vision::fft

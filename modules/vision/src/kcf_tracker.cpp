@@ -167,6 +167,8 @@ Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   hint_ = {};
   search_centre_px_ = centre_px_;
   sweep_index_ = 0;
+  scale_cycle_ = 0;
+  lost_frames_ = 0;
   velocity_px_ = {};
   peak_average_ = 0.0;
   initialised_ = true;
@@ -250,6 +252,18 @@ void KcfTracker::kernel_correlation(const cv::Mat& xf, const cv::Mat& yf, cv::Ma
 
 void KcfTracker::train(const cv::Mat& frame, cv::Point2d centre, double scale, double rate) {
   extract(frame, centre, scale, xf_);
+  train_on_spectra(xf_, rate);
+}
+
+void KcfTracker::translate_detection_sample(const Detection& d, cv::Point2d centre) {
+  // The window's move in cells, sub-cell included.
+  const double sx = (centre.x - d.window_centre_px.x) / (window0_px_.width * d.scale / cells_.width);
+  const double sy = (centre.y - d.window_centre_px.y) / (window0_px_.height * d.scale / cells_.height);
+  fft::translate(best_zf_, cells_.height, sx, sy, xf_);
+}
+
+void KcfTracker::train_on_spectra(const cv::Mat& xf, double rate) {
+  if (&xf != &xf_) xf.copyTo(xf_);
   kernel_correlation(xf_, xf_, kf_);
   fft::divide(yf_, kf_, params_.lambda, alphaf_);  // eq. 17: alpha^ = y^ / (k^xx + lambda)
   if (model_xf_.empty() || rate >= 1.0) {
@@ -269,6 +283,8 @@ KcfTracker::Detection KcfTracker::detect(const cv::Mat& frame, cv::Point2d centr
   fft::inverse_real(product_, response_);
 
   Detection d;
+  d.window_centre_px = centre;
+  d.scale = scale;
   cv::Point best;
   cv::minMaxLoc(response_, nullptr, &d.peak, nullptr, &best);
   const int H = cells_.height, W = cells_.width;
@@ -301,10 +317,10 @@ KcfTracker::Detection KcfTracker::detect(const cv::Mat& frame, cv::Point2d centr
   return d;
 }
 
-std::vector<cv::Point2d> KcfTracker::candidates(const cv::Mat& frame) {
+std::vector<cv::Point2d> KcfTracker::candidates(const cv::Mat& frame, double scale) {
   std::vector<cv::Point2d> out;
   const int budget = params_.max_candidates;
-  const double tw = target0_px_.width * scale_, th = target0_px_.height * scale_;
+  const double tw = target0_px_.width * scale, th = target0_px_.height * scale;
   const cv::Rect2d image(0, 0, frame.cols, frame.rows);
   auto inside = [&](cv::Point2d p) { return image.contains(p); };
   auto near_existing = [&](cv::Point2d p) {
@@ -346,12 +362,15 @@ std::vector<cv::Point2d> KcfTracker::candidates(const cv::Mat& frame) {
 
 KcfTracker::Detection KcfTracker::locate(const cv::Mat& frame) {
   Detection best = detect(frame, centre_px_, scale_);
+  const bool keep_sample = params_.train_on_detection_sample;
+  if (keep_sample) zf_.copyTo(best_zf_);
   const double tw = target0_px_.width * scale_, th = target0_px_.height * scale_;
   auto consider = [&](cv::Point2d p, bool need_psr) {
     const Detection d = detect(frame, p, scale_);
     if (d.peak > best.peak && (!need_psr || d.psr >= params_.redetect_min_psr)) {
       best = d;
       response_.copyTo(best_response_);
+      if (keep_sample) zf_.copyTo(best_zf_);
     }
   };
   response_.copyTo(best_response_);
@@ -378,17 +397,27 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   if (std::abs(p[2]) > 1e-9) search_centre_px_ = cv::Point2d(p[0] / p[2], p[1] / p[2]);
   // The estimator knows better where a target that walked on behind an occluder is now.
   if (hint_.centre_px) search_centre_px_ = *hint_.centre_px;
-  // ... and how big it is now: candidates at that size.
-  if (hint_.scale && *hint_.scale > 0.0) scale_ = std::clamp(*hint_.scale, min_scale_, max_scale_);
+  // ... and how big it is now: candidates at that size. Without it, one size of the scale cycle a frame.
+  ++lost_frames_;
+  double scale = scale_;
+  if (hint_.scale && *hint_.scale > 0.0) {
+    scale_ = scale = std::clamp(*hint_.scale, min_scale_, max_scale_);
+  } else if (params_.redetect_scale_levels > 0 && lost_frames_ >= params_.redetect_scale_after_frames) {
+    const int n = 2 * params_.redetect_scale_levels + 1;
+    const int k = scale_cycle_ % n;
+    scale_cycle_ = (scale_cycle_ + 1) % n;
+    const int j = k == 0 ? 0 : (k % 2 == 1 ? -(k + 1) / 2 : k / 2);  // 0, -1, +1, -2, +2, ...
+    scale = std::clamp(scale_ * std::pow(params_.redetect_scale_ratio, j), min_scale_, max_scale_);
+  }
   const bool evidence_checks = colour_checks_active();
 
   // The best candidate by response peak among those whose response is a clear single peak; the
   // best one overall is what gets reported while nothing qualifies.
   Detection best, best_any;
   best.peak = best_any.peak = -1.0;
-  for (const auto& c : candidates(frame)) {
-    const Detection d = detect(frame, c, scale_);
-    const cv::Rect2d box = box_at(d.centre_px, scale_);
+  for (const auto& c : candidates(frame, scale)) {
+    const Detection d = detect(frame, c, scale);
+    const cv::Rect2d box = box_at(d.centre_px, scale);
     // The colour tests: the histogram (a person in another shirt) and the evidence against the
     // surroundings (an occluder's edges); a candidate the evidence clearly backs passes both, since
     // the histogram also counts the ground in the box, which changes as the vehicle moves.
@@ -415,10 +444,12 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   best_response_.copyTo(response_);
   out.confidence = std::max(0.0, best.peak);
   out.psr = best.psr;
-  const cv::Rect2d box = box_at(best.centre_px, scale_);
+  const cv::Rect2d box = box_at(best.centre_px, scale);
   const double needed = std::max(params_.redetect_threshold, params_.redetect_relative_factor * peak_average_);
   if (best_qualifies && best.peak >= needed) {
     lost_ = false;
+    scale_ = scale;
+    scale_cycle_ = 0;
     centre_px_ = best.centre_px;
     velocity_px_ = {};
     peak_average_ = best.peak;
@@ -459,6 +490,8 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
       lost_ = true;
       search_centre_px_ = centre_px_;
       sweep_index_ = 0;
+      scale_cycle_ = 0;
+      lost_frames_ = 0;
       velocity_px_ = {};
       out.box_px = last_box_px_;
       out.status = TrackStatus::kLost;
@@ -500,7 +533,12 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
         scale_ = std::clamp(scale_ * std::pow(h / scale_, params_.scale_hint_weight), min_scale_, max_scale_);
       }
       if (rate > 0.0) {
-        train(frame, centre_px_, scale_, rate);
+        if (params_.train_on_detection_sample) {
+          translate_detection_sample(d, centre_px_);
+          train_on_spectra(xf_, rate);
+        } else {
+          train(frame, centre_px_, scale_, rate);
+        }
         if (params_.scale_adaptation)
           scale_filter_.update(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_));
       }
@@ -593,6 +631,8 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   paper["velocity_prediction"] = false;
   paper["local_search"] = false;
   paper["scale_adaptation"] = false;
+  paper["redetect_scale_levels"] = 0;
+  paper["train_on_detection_sample"] = false;
   paper["motion"]["compensate_motion"] = false;
   (void)registry.add("kcf-paper",
                      "ablation of kcf: the paper's KCF (fHOG, cosine window, no scale) with seed 000's loss detection and "

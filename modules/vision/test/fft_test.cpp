@@ -119,6 +119,29 @@ TEST(Fft, CorrelationTheoremGivesCyclicCrossCorrelation) {
     }
 }
 
+TEST(Fft, TranslateShiftsEachPlaneCyclically) {
+  // Two stacked 6 x 8 planes, shifted by whole samples: the inverse is the cyclic shift, exactly.
+  cv::Mat planes(12, 8, CV_32F);
+  cv::randu(planes, -1.0, 1.0);
+  cv::Mat spectra(12, 8, CV_32FC2), shifted, back;
+  for (int p = 0; p < 2; ++p) {
+    cv::Mat dst = spectra.rowRange(6 * p, 6 * p + 6);
+    fft::forward(planes.rowRange(6 * p, 6 * p + 6), dst);
+  }
+  fft::translate(spectra, 6, 3.0, -2.0, shifted);
+  for (int p = 0; p < 2; ++p) {
+    fft::inverse_real(shifted.rowRange(6 * p, 6 * p + 6), back);
+    for (int y = 0; y < 6; ++y)
+      for (int x = 0; x < 8; ++x)
+        EXPECT_NEAR(back.at<float>(y, x), planes.at<float>(6 * p + (y - 2 + 6) % 6, (x + 3) % 8), 1e-5) << p << " " << y << " " << x;
+  }
+  // Half a sample there and back is the identity.
+  cv::Mat half, again;
+  fft::translate(spectra, 6, 0.5, 0.25, half);
+  fft::translate(half, 6, -0.5, -0.25, again);
+  EXPECT_LT(cv::norm(again, spectra, cv::NORM_INF), 1e-4);
+}
+
 TEST(Fft, OptimalSizesAreSmooth) {
   for (int n : {1, 7, 19, 23, 61, 97}) {
     int m = fft::optimal_size(n);

@@ -116,6 +116,31 @@ void check_scale(double step) {
 TEST(KcfTracker, ScaleEstimateOnGrowingPattern) { check_scale(1.01); }
 TEST(KcfTracker, ScaleEstimateOnShrinkingPattern) { check_scale(1.0 / 1.01); }
 
+TEST(KcfTracker, DetectionSampleTrainingTracksScaleAndPositionAsFreshSamples) {
+  // Training on the detection's sample (translated in the Fourier domain) against extracting a fresh
+  // one at the found position and size (the KCF paper): the same growing, moving pattern, the same accuracy.
+  const cv::Rect box(170, 120, 60, 48);
+  const cv::Mat base = scene_with_object({400, 300}, box, 31);
+  const cv::Point2d c = centre_of(box);
+  for (const bool reuse : {false, true}) {
+    KcfParams p;
+    p.train_on_detection_sample = reuse;
+    KcfTracker kcf(p);
+    ASSERT_TRUE(kcf.init(base, box).ok());
+    double s = 1.0, max_err = 0.0;
+    for (int k = 1; k <= 30; ++k) {
+      s *= 1.008;
+      const cv::Point2d t(0.7 * k, -0.4 * k);
+      auto r = kcf.update(warp(base, s, c, t));
+      ASSERT_TRUE(r.ok());
+      ASSERT_EQ(r->status, TrackStatus::kTracking) << "reuse " << reuse << " frame " << k;
+      max_err = std::max(max_err, cv::norm(centre_of(r->box_px) - (c + t)));
+    }
+    EXPECT_LT(max_err, 1.0) << "reuse " << reuse;
+    EXPECT_NEAR(kcf.scale() / s, 1.0, 0.03) << "reuse " << reuse << ", true scale " << s;
+  }
+}
+
 TEST(KcfTracker, FullOcclusionIsLostAndTheBoxDoesNotDrift) {
   const cv::Size size(400, 300);
   const cv::Mat background = texture(size, 40, 2.0, 15.0);
@@ -273,7 +298,11 @@ TEST(KcfTracker, ColourEvidenceReportsAnOccluderWithTheTargetsShapes) {
 TEST(KcfTracker, ScaleHintBoundsAndPullsTheScale) {
   const cv::Rect box(100, 80, 30, 24);
   const cv::Mat grey = scene_with_object({300, 240}, box, 72);
-  KcfTracker kcf;
+  // At 1.8 times the object's size the peak is low enough for a loss now and then; without the scale
+  // cycle a re-detection keeps the scale, which is what the last check looks at.
+  KcfParams p;
+  p.redetect_scale_levels = 0;
+  KcfTracker kcf(p);
   ASSERT_TRUE(kcf.init(grey, box).ok());
   TrackHint hint;
   hint.scale = 1.8;  // the range says the target is now 1.8 times as big as at the selection
@@ -322,6 +351,42 @@ TEST(KcfTracker, PositionHintCentresTheSearchWhileLost) {
   EXPECT_GT(run(true), 0.7);
   EXPECT_GT(run(true, 20.0), 0.7) << "the target is 7 px from the hint, inside a 20 px gate";
   EXPECT_LT(run(true, 3.0), 0.0) << "outside a 3 px gate nothing re-acquires";
+}
+
+TEST(KcfTracker, RedetectionCyclesScalesWithoutAScaleHint) {
+  // The target vanishes and comes back at the same place, 1 / 1.35 as big (it walked away while
+  // hidden). No hint says how big: only the re-detection's scale cycle scores a window of its size.
+  const cv::Mat background = texture({480, 360}, 75, 2.0, 15.0);
+  const cv::Mat object = texture({54, 45}, 76, 1.2, 60.0);
+  const cv::Rect2d first(200, 150, 54, 45);
+  const cv::Size small_size(40, 33);
+  const cv::Rect2d second(first.x + (first.width - small_size.width) / 2.0, first.y + (first.height - small_size.height) / 2.0,
+                          small_size.width, small_size.height);
+  cv::Mat small;
+  cv::resize(object, small, small_size, 0, 0, cv::INTER_AREA);
+  auto frame = [&](int where) {  // 0: as selected, 1: gone, 2: back, smaller
+    cv::Mat f = background.clone();
+    if (where == 0) object.copyTo(f(cv::Rect(first)));
+    if (where == 2) small.copyTo(f(cv::Rect(second)));
+    return f;
+  };
+  auto run = [&](int levels, int after_frames = 0) {
+    KcfParams p;
+    p.redetect_scale_levels = levels;
+    p.redetect_scale_after_frames = after_frames;
+    KcfTracker kcf(p);
+    EXPECT_TRUE(kcf.init(frame(0), first).ok());
+    for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(0))->status, TrackStatus::kLost);
+    EXPECT_EQ(kcf.update(frame(1))->status, TrackStatus::kLost);
+    for (int k = 0; k < 2 * (2 * levels + 1); ++k) {
+      auto r = kcf.update(frame(2));
+      if (r->status != TrackStatus::kLost) return iou(r->box_px, second);
+    }
+    return -1.0;
+  };
+  EXPECT_LT(run(0), 0.6) << "at the last size only, no window fits the smaller target";
+  EXPECT_GT(run(2), 0.75) << "the cycle's 1/1.35 size re-acquires it with its new size";
+  EXPECT_LT(run(2, 1000), 0.6) << "the cycle starts only redetect_scale_after_frames after the loss";
 }
 
 TEST(KcfTracker, AcceptsGreyAndBgrAndExposesTheResponse) {

@@ -26,6 +26,10 @@ void divide(const cv::Mat& a, const cv::Mat& b, double lambda, cv::Mat& out);
 void blend(const cv::Mat& x, double rate, cv::Mat& out);
 // sum |X|^2 over a spectrum; by Parseval this is N * sum x^2 of the signal.
 double energy(const cv::Mat& spectrum);
+// Spectra of planes stacked vertically (plane_rows rows each), translated: out is the spectrum of
+// g[y, x] = f[y + dy, x + dx] (cyclic; sub-sample shifts interpolate by the shift theorem,
+// G[k, l] = F[k, l] exp(2 pi i (k' dy / rows + l' dx / cols)), k' and l' the signed frequencies).
+void translate(const cv::Mat& spectra, int plane_rows, double dx, double dy, cv::Mat& out);
 
 // Size at least n for which cv::dft is fast (products of 2, 3 and 5).
 int optimal_size(int n);

@@ -81,6 +81,12 @@ struct KcfParams {
   double lambda = 1e-4;              // ridge regulariser, eq. 17; TPAMI 2015 sec. 7
   double output_sigma_factor = 0.1;  // label sigma = sqrt(target area) x this / cell; TPAMI 2015 sec. 7
   double interp_factor = 0.02;       // model interpolation rate per frame; TPAMI 2015 sec. 7 (HOG)
+  // Train on the detection's own sample, translated in the Fourier domain to the found position,
+  // instead of extracting a new one there: what C-COT and ECO do (Danelljan et al., ECCV 2016 sec.
+  // 4.2; CVPR 2017), and half of the per-frame feature work (patch, fHOG, colour, FFTs). The sample
+  // keeps the detection's size and its window moves with it; both change little between two frames.
+  // false: extract at the found position and size, as the KCF paper does. skytrack
+  bool train_on_detection_sample = true;
   double kernel_sigma = 0.5;         // Gaussian kernel bandwidth, eq. 31; TPAMI 2015 sec. 7 (HOG)
   int cell_size_px = 4;              // fHOG cell side, template pixels; TPAMI 2015 sec. 7
   int hog_orientations = 9;          // fHOG orientations (31 channels); Felzenszwalb TPAMI 2010
@@ -137,6 +143,16 @@ struct KcfParams {
   double max_blob_area_ratio = 16.0; // blobs larger than this x target area are ignored
   double search_step_factor = 1.0;   // widening search: ring spacing in target sizes
   double max_search_radius_factor = 8.0;  // widening search: largest ring, in target sizes; then it restarts
+  // Re-detection over scales: without a scale hint the size of a target seen again is unknown (it may
+  // have walked far off while hidden), so frame k scores its candidates at the last size times
+  // redetect_scale_ratio^j, j cycling 0, -1, +1, ..., -redetect_scale_levels, +redetect_scale_levels
+  // over the frames (one size a frame: no extra cost), from redetect_scale_after_frames frames after
+  // the loss on (a target back from a short occlusion has its old size, and other sizes only add
+  // chances for a false re-detection). With a scale hint only the hinted size is scored. Levels 0:
+  // the last size only (seed 000). skytrack
+  int redetect_scale_levels = 2;
+  double redetect_scale_ratio = 1.35;
+  int redetect_scale_after_frames = 30;
   detection::MotionDetectorParams motion;  // the moving-object detector (section "motion")
 
   template <class V>
@@ -145,6 +161,7 @@ struct KcfParams {
     v.field("lambda", lambda, 1e-10, 1.0);
     v.field("output_sigma_factor", output_sigma_factor, 0.001, 1.0);
     v.field("interp_factor", interp_factor, 0.0, 1.0);
+    v.field("train_on_detection_sample", train_on_detection_sample);
     v.field("kernel_sigma", kernel_sigma, 0.01, 100.0);
     v.field("cell_size_px", cell_size_px, 1, 16);
     v.field("hog_orientations", hog_orientations, 2, 36);
@@ -193,6 +210,9 @@ struct KcfParams {
     v.field("max_blob_area_ratio", max_blob_area_ratio, 0.0, 1e6);
     v.field("search_step_factor", search_step_factor, 0.1, 10.0);
     v.field("max_search_radius_factor", max_search_radius_factor, 0.0, 1000.0);
+    v.field("redetect_scale_levels", redetect_scale_levels, 0, 10);
+    v.field("redetect_scale_ratio", redetect_scale_ratio, 1.0, 4.0);
+    v.field("redetect_scale_after_frames", redetect_scale_after_frames, 0, 1000000);
     v.section("motion", motion);
   }
 };
@@ -230,6 +250,8 @@ class KcfTracker final : public Tracker {
     double peak = 0.0;
     double psr = 0.0;
     cv::Point2d centre_px;  // where the target is (window centre + sub-cell displacement)
+    cv::Point2d window_centre_px;  // where the window was
+    double scale = 1.0;            // and its size
   };
 
   void extract(const cv::Mat& frame, cv::Point2d centre, double scale, cv::Mat& spectra);
@@ -238,10 +260,13 @@ class KcfTracker final : public Tracker {
   Detection detect(const cv::Mat& frame, cv::Point2d centre, double scale);
   Detection locate(const cv::Mat& frame);
   void train(const cv::Mat& frame, cv::Point2d centre, double scale, double rate);
+  void train_on_spectra(const cv::Mat& xf, double rate);
+  // best_zf_ (the spectra of detection d), translated so that `centre` is the window's centre, into xf_.
+  void translate_detection_sample(const Detection& d, cv::Point2d centre);
   [[nodiscard]] cv::Rect2d box_at(cv::Point2d centre, double scale) const;
   [[nodiscard]] cv::Rect2d window_at(cv::Point2d centre, double scale) const;
   [[nodiscard]] double visible_fraction(const cv::Rect2d& box, cv::Size image) const;
-  std::vector<cv::Point2d> candidates(const cv::Mat& frame);
+  std::vector<cv::Point2d> candidates(const cv::Mat& frame, double scale);
   bool redetect(const cv::Mat& frame, TrackOutput& out);
   [[nodiscard]] bool colour_checks_active() const;
 
@@ -267,6 +292,8 @@ class KcfTracker final : public Tracker {
   cv::Rect2d last_box_px_;      // last box while tracking (reported while lost)
   cv::Point2d search_centre_px_;  // last known position, moved with the camera while lost
   int sweep_index_ = 0;         // position in the widening search
+  int scale_cycle_ = 0;         // position in the re-detection's scale cycle
+  int lost_frames_ = 0;         // frames re-detected since the loss
   cv::Point2d velocity_px_;     // smoothed image displacement per frame while tracking
   double peak_average_ = 0.0;   // running average of the response peak while tracking (0: none yet)
   ColourModel colour_model_;    // verifies re-detection candidates
@@ -288,6 +315,7 @@ class KcfTracker final : public Tracker {
   // Buffers reused every frame.
   std::vector<cv::Mat> colour_planes_;
   cv::Mat colour_tmp_, lab_, labf_, lab_cells_;
+  cv::Mat best_zf_;     // spectra of the best detection of this frame (train_on_detection_sample)
   cv::Mat patch_, grey_patch_, hog_, windowed_, zf_, xf_, kf_, xyf_, xy_, k_, alphaf_, response_, best_response_, product_;
 };
 
