@@ -41,5 +41,5 @@ skytrack_add_benchmark(NAME sim_bench
   DEPS skytrack::sim)
 
 skytrack_add_test(NAME sim_test
-  SOURCES test/scenario_test.cpp test/simulator_test.cpp test/camera_sensor_test.cpp test/target_test.cpp
+  SOURCES test/scenario_test.cpp test/simulator_test.cpp test/camera_sensor_test.cpp test/target_test.cpp test/mesh_test.cpp
   DEPS skytrack::sim opencv_imgproc opencv_imgcodecs yaml-cpp)

@@ -27,14 +27,22 @@ void add_quad(Mesh& m, const Vec3f& a, const Vec3f& b, const Vec3f& c, const Vec
 }  // namespace
 
 void Mesh::append(const Mesh& other, const Eigen::Affine3f& T) {
+  closed_outward = empty() ? other.closed_outward : closed_outward && other.closed_outward;
   const auto base = static_cast<uint32_t>(positions.size());
   const Eigen::Matrix3f R = T.linear();
+  // Normals transform by the inverse transpose (R itself for a rotation).
+  const Eigen::Matrix3f N = R.isUnitary(1e-5f) ? R : Eigen::Matrix3f(R.inverse().transpose());
   for (std::size_t i = 0; i < other.positions.size(); ++i) {
     positions.push_back(T * other.positions[i]);
-    normals.push_back((R * other.normals[i]).normalized());
+    normals.push_back((N * other.normals[i]).normalized());
     colors.push_back(other.colors[i]);
   }
-  for (uint32_t idx : other.indices) indices.push_back(base + idx);
+  const bool mirrored = R.determinant() < 0.0f;
+  for (std::size_t k = 0; k + 2 < other.indices.size(); k += 3) {
+    indices.push_back(base + other.indices[k]);
+    indices.push_back(base + other.indices[mirrored ? k + 2 : k + 1]);
+    indices.push_back(base + other.indices[mirrored ? k + 1 : k + 2]);
+  }
 }
 
 Mesh make_box(const Vec3f& size, const Vec3f& color) {
@@ -50,9 +58,12 @@ Mesh make_box(const Vec3f& size, const Vec3f& color) {
       Vec3f du = Vec3f::Zero(), dv = Vec3f::Zero();
       du(u) = h(u);
       dv(v) = h(v);
-      add_quad(m, c - du - dv, c + du - dv, c + du + dv, c - du + dv, n, color);
+      // du x dv points along +axis: the -axis face goes the other way round.
+      if (sign > 0) add_quad(m, c - du - dv, c + du - dv, c + du + dv, c - du + dv, n, color);
+      else add_quad(m, c - du - dv, c - du + dv, c + du + dv, c + du - dv, n, color);
     }
   }
+  m.closed_outward = true;
   return m;
 }
 
@@ -69,7 +80,8 @@ Mesh make_cylinder(float radius, float height, int segments, const Vec3f& color)
     add_vertex(m, p1, n1, color);
     add_vertex(m, p1 + up, n1, color);
     add_vertex(m, p0 + up, n0, color);
-    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    // (p0 -> p0 + up -> p1 + up): counter-clockwise about the outward normal.
+    m.indices.insert(m.indices.end(), {base, base + 3, base + 2, base, base + 2, base + 1});
     // Caps.
     const auto cb = static_cast<uint32_t>(m.positions.size());
     add_vertex(m, Vec3f::Zero(), Vec3f(0, 0, 1), color);
@@ -80,6 +92,7 @@ Mesh make_cylinder(float radius, float height, int segments, const Vec3f& color)
     add_vertex(m, p0 + up, Vec3f(0, 0, -1), color);
     m.indices.insert(m.indices.end(), {cb, cb + 1, cb + 2, cb + 3, cb + 4, cb + 5});
   }
+  m.closed_outward = true;
   return m;
 }
 
@@ -101,8 +114,9 @@ Mesh make_cone(float radius, float height, int segments, const Vec3f& color) {
     add_vertex(m, Vec3f::Zero(), Vec3f(0, 0, 1), color);
     add_vertex(m, p1, Vec3f(0, 0, 1), color);
     add_vertex(m, p0, Vec3f(0, 0, 1), color);
-    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base + 3, base + 4, base + 5});
+    m.indices.insert(m.indices.end(), {base, base + 2, base + 1, base + 3, base + 5, base + 4});
   }
+  m.closed_outward = true;
   return m;
 }
 
@@ -123,6 +137,7 @@ Mesh make_sphere(float radius, int slices, int stacks, const Vec3f& color) {
       m.indices.insert(m.indices.end(), {a, a + row, a + row + 1, a, a + row + 1, a + 1});
     }
   }
+  m.closed_outward = true;
   return m;
 }
 

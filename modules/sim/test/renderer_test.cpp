@@ -274,6 +274,57 @@ TEST(Renderer, ObjectsShowWhereverTheirRaysHit) {
   EXPECT_EQ(sky[3], 0);
 }
 
+// Back-face culling of closed meshes: the faces it skips are behind front faces of the same mesh, so
+// the image is the same but for pixel centres that fall exactly on a silhouette edge (where the
+// rasteriser's tie rule may give the pixel to the back face); the coverage is the same.
+TEST(Renderer, BackFaceCullingKeepsTheImage) {
+  RendererParams off;
+  off.cull_back_faces = false;
+  auto culled = Renderer::create(320, 240);
+  auto full = Renderer::create(320, 240, off);
+  ASSERT_TRUE(culled.ok() && full.ok());
+  const PinholeCamera cam = PinholeCamera::from_hfov(320, 240, deg_to_rad(60.0));
+  Mesh scene;
+  auto place = [&](const Mesh& m, const Vec3& p, double yaw) {
+    Eigen::Affine3f T = Eigen::Affine3f::Identity();
+    T.translate(p.cast<float>());
+    T.rotate(Eigen::AngleAxisf(static_cast<float>(yaw), Vec3f::UnitZ()));
+    scene.append(m, T);
+  };
+  place(make_box(Vec3f(2.0f, 3.0f, 4.0f), Vec3f(0.7f, 0.6f, 0.5f)), Vec3(12, -4, -2), 0.4);
+  place(make_cylinder(0.3f, 3.0f, 8, Vec3f(0.3f, 0.2f, 0.1f)), Vec3(9, 2, 0), 0.0);
+  place(make_sphere(1.5f, 16, 10, Vec3f(0.2f, 0.5f, 0.1f)), Vec3(9, 2, -4), 0.0);
+  place(make_cone(1.0f, 2.0f, 12, Vec3f(0.6f, 0.2f, 0.2f)), Vec3(7, -1, 0), 0.0);
+  Mesh target = make_box(Vec3f(0.4f, 0.5f, 1.7f), Vec3f(1, 0, 0));
+  target.append(make_sphere(0.12f, 12, 8, Vec3f(0.8f, 0.6f, 0.5f)), Eigen::Affine3f(Eigen::Translation3f(0, 0, -0.97f)));
+  auto ids_c = std::make_pair((*culled)->upload(scene), (*culled)->upload(target));
+  auto ids_f = std::make_pair((*full)->upload(scene), (*full)->upload(target));
+  ASSERT_TRUE(ids_c.first.ok() && ids_c.second.ok() && ids_f.first.ok() && ids_f.second.ok());
+  std::vector<DrawItem> items(2);
+  items[0].mesh = *ids_c.first;
+  items[1].mesh = *ids_c.second;
+  items[1].role = DrawRole::kTarget;
+  items[1].T_world_object = translation(Vec3(8.5, 0.5, -0.85));
+  const Mat3 R_world_cam = rotation_from_ypr(0.1, -0.15, 0.0) * (Mat3() << 0, 0, 1, 1, 0, 0, 0, 1, 0).finished();
+  const Pose3 T_world_cam(R_world_cam, Vec3(0, 0, -2));
+  const cv::Rect all(0, 0, 320, 240);
+  cv::Mat a, b;
+  TargetCoverage ca, cb;
+  ASSERT_TRUE((*culled)->render(clip_from_world(cam, T_world_cam), items, Lighting{}, all, a, &ca).ok());
+  ASSERT_TRUE((*full)->render(clip_from_world(cam, T_world_cam), items, Lighting{}, all, b, &cb).ok());
+  int object_px = 0, differing = 0;
+  for (int v = 0; v < a.rows; ++v)
+    for (int u = 0; u < a.cols; ++u) {
+      object_px += b.at<cv::Vec4b>(v, u)[3] == 255;
+      differing += a.at<cv::Vec4b>(v, u) != b.at<cv::Vec4b>(v, u);
+    }
+  EXPECT_GT(object_px, 320 * 240 / 10);
+  EXPECT_LE(differing, object_px / 500) << differing << " of " << object_px << " object pixels differ";
+  EXPECT_NEAR(ca.visible_px, cb.visible_px, 2);
+  EXPECT_NEAR(ca.unoccluded_px, cb.unoccluded_px, 2);
+  RecordProperty("differing_px", std::to_string(differing));
+}
+
 TEST(Renderer, RejectsBadInput) {
   EXPECT_FALSE(Renderer::create(0, 10).ok());
   Scene s = make_scene(32, 32);

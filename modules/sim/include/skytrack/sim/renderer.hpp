@@ -33,9 +33,11 @@ namespace skytrack::sim {
 
 struct RendererParams {
   int threads = 0;  // llvmpipe worker threads (LP_NUM_THREADS); 0: rasterise on the calling thread (issue 3: one render thread)
+  bool cull_back_faces = true;  // skip the back faces of closed meshes (Mesh::closed_outward): the same pixels, faster
   template <class V>
   void visit(V& v) {
     v.field("threads", threads, 0, 64);
+    v.field("cull_back_faces", cull_back_faces);
   }
 };
 
@@ -109,6 +111,7 @@ class Renderer {
   int width_;
   int height_;
   std::string description_;
+  bool cull_back_faces_ = true;
 };
 
 }  // namespace skytrack::sim
