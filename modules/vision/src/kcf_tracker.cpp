@@ -169,6 +169,7 @@ Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   sweep_index_ = 0;
   scale_cycle_ = 0;
   lost_frames_ = 0;
+  confirm_count_ = 0;
   velocity_px_ = {};
   peak_average_ = 0.0;
   initialised_ = true;
@@ -330,6 +331,8 @@ std::vector<cv::Point2d> KcfTracker::candidates(const cv::Mat& frame, double sca
   };
   // The last known position (carried along with the camera motion), every frame.
   out.emplace_back(std::clamp(search_centre_px_.x, 0.0, frame.cols - 1.0), std::clamp(search_centre_px_.y, 0.0, frame.rows - 1.0));
+  // The candidate being confirmed, every frame until it is.
+  if (confirm_count_ > 0 && inside(confirm_centre_px_) && !near_existing(confirm_centre_px_)) out.push_back(confirm_centre_px_);
   // Seed 000: windows of the target's size centred on the moving blobs, largest blobs first.
   const double area = tw * th;
   for (const auto& b : motion_.blobs) {
@@ -395,6 +398,10 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   const cv::Matx33d& H = motion_.H_cur_prev;
   const cv::Vec3d p = H * cv::Vec3d(search_centre_px_.x, search_centre_px_.y, 1.0);
   if (std::abs(p[2]) > 1e-9) search_centre_px_ = cv::Point2d(p[0] / p[2], p[1] / p[2]);
+  if (confirm_count_ > 0) {
+    const cv::Vec3d q = H * cv::Vec3d(confirm_centre_px_.x, confirm_centre_px_.y, 1.0);
+    if (std::abs(q[2]) > 1e-9) confirm_centre_px_ = cv::Point2d(q[0] / q[2], q[1] / q[2]);
+  }
   // The estimator knows better where a target that walked on behind an occluder is now.
   if (hint_.centre_px) search_centre_px_ = *hint_.centre_px;
   // ... and how big it is now: candidates at that size. Without it, one size of the scale cycle a frame.
@@ -402,6 +409,8 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   double scale = scale_;
   if (hint_.scale && *hint_.scale > 0.0) {
     scale_ = scale = std::clamp(*hint_.scale, min_scale_, max_scale_);
+  } else if (confirm_count_ > 0) {
+    scale = confirm_scale_;  // a candidate being confirmed keeps its size
   } else if (params_.redetect_scale_levels > 0 && lost_frames_ >= params_.redetect_scale_after_frames) {
     const int n = 2 * params_.redetect_scale_levels + 1;
     const int k = scale_cycle_ % n;
@@ -413,8 +422,11 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
 
   // The best candidate by response peak among those whose response is a clear single peak; the
   // best one overall is what gets reported while nothing qualifies.
-  Detection best, best_any;
-  best.peak = best_any.peak = -1.0;
+  // best_near: the best qualifying one near the candidate being confirmed.
+  Detection best, best_any, best_near;
+  best.peak = best_any.peak = best_near.peak = -1.0;
+  const double confirm_radius = params_.redetect_confirm_radius_factor * std::max(target0_px_.width, target0_px_.height) * scale;
+  cv::Mat near_response;
   for (const auto& c : candidates(frame, scale)) {
     const Detection d = detect(frame, c, scale);
     const cv::Rect2d box = box_at(d.centre_px, scale);
@@ -434,10 +446,27 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
       best = d;
       response_.copyTo(best_response_);
     }
+    if (qualifies && confirm_count_ > 0 && cv::norm(d.centre_px - confirm_centre_px_) <= confirm_radius && d.peak > best_near.peak) {
+      best_near = d;
+      response_.copyTo(near_response);
+    }
     if (d.peak > best_any.peak) {
       best_any = d;
       if (best.peak < 0.0) response_.copyTo(best_response_);
     }
+  }
+  const double needed = std::max(params_.redetect_threshold, params_.redetect_relative_factor * peak_average_);
+  // Confirmation: redetect_confirm_frames frames in a row with a passing candidate at about the same
+  // place (carried along with the camera motion); one near the candidate being confirmed goes on with
+  // it, else the best passing one starts anew.
+  if (best_near.peak >= needed) {
+    best = best_near;
+    near_response.copyTo(best_response_);
+    ++confirm_count_;
+  } else if (best.peak >= needed) {
+    confirm_count_ = 1;
+  } else {
+    confirm_count_ = 0;
   }
   const bool best_qualifies = best.peak >= 0.0;
   if (!best_qualifies) best = best_any;
@@ -445,8 +474,12 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   out.confidence = std::max(0.0, best.peak);
   out.psr = best.psr;
   const cv::Rect2d box = box_at(best.centre_px, scale);
-  const double needed = std::max(params_.redetect_threshold, params_.redetect_relative_factor * peak_average_);
-  if (best_qualifies && best.peak >= needed) {
+  if (confirm_count_ > 0) {
+    confirm_centre_px_ = best.centre_px;
+    confirm_scale_ = scale;
+  }
+  if (confirm_count_ > 0 && confirm_count_ >= params_.redetect_confirm_frames) {
+    confirm_count_ = 0;
     lost_ = false;
     scale_ = scale;
     scale_cycle_ = 0;
@@ -492,6 +525,7 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
       sweep_index_ = 0;
       scale_cycle_ = 0;
       lost_frames_ = 0;
+      confirm_count_ = 0;
       velocity_px_ = {};
       out.box_px = last_box_px_;
       out.status = TrackStatus::kLost;
@@ -633,6 +667,7 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   paper["scale_adaptation"] = false;
   paper["redetect_scale_levels"] = 0;
   paper["train_on_detection_sample"] = false;
+  paper["redetect_confirm_frames"] = 1;
   paper["motion"]["compensate_motion"] = false;
   (void)registry.add("kcf-paper",
                      "ablation of kcf: the paper's KCF (fHOG, cosine window, no scale) with seed 000's loss detection and "

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "skytrack/core/params.hpp"
@@ -387,6 +388,48 @@ TEST(KcfTracker, RedetectionCyclesScalesWithoutAScaleHint) {
   EXPECT_LT(run(0), 0.6) << "at the last size only, no window fits the smaller target";
   EXPECT_GT(run(2), 0.75) << "the cycle's 1/1.35 size re-acquires it with its new size";
   EXPECT_LT(run(2, 1000), 0.6) << "the cycle starts only redetect_scale_after_frames after the loss";
+}
+
+TEST(KcfTracker, RedetectionNeedsConfirmationInConsecutiveFrames) {
+  // The target vanishes; then, while it is away, a look-alike flickers between two far-apart places
+  // (never twice in a row at one); then the target comes back and stays. Only a candidate that passes
+  // in redetect_confirm_frames frames in a row at one place re-acquires.
+  const cv::Mat background = texture({480, 360}, 77, 2.0, 15.0);
+  const cv::Mat object = texture({36, 30}, 78, 1.2, 60.0);
+  const cv::Rect home(200, 150, 36, 30);
+  auto frame = [&](std::optional<cv::Rect> where) {
+    cv::Mat f = background.clone();
+    if (where) object.copyTo(f(*where));
+    return f;
+  };
+  auto run = [&](int confirm_frames, int& flicker_hits) {
+    KcfParams p;
+    p.redetect_confirm_frames = confirm_frames;
+    KcfTracker kcf(p);
+    EXPECT_TRUE(kcf.init(frame(home), home).ok());
+    for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(home))->status, TrackStatus::kLost);
+    EXPECT_EQ(kcf.update(frame(std::nullopt))->status, TrackStatus::kLost);
+    flicker_hits = 0;
+    for (int k = 0; k < 12; ++k) {
+      const cv::Rect at = k % 2 == 0 ? cv::Rect(200 + 60, 150, 36, 30) : cv::Rect(200 - 60, 150 + 40, 36, 30);
+      auto r = kcf.update(frame(at));
+      if (r->status != TrackStatus::kLost) {
+        ++flicker_hits;
+        return -1;  // re-acquired on the flicker
+      }
+    }
+    for (int k = 1; k <= 6; ++k) {
+      auto r = kcf.update(frame(home));
+      if (r->status != TrackStatus::kLost) return k;
+    }
+    return 0;
+  };
+  int hits = 0;
+  EXPECT_EQ(run(1, hits), -1) << "without confirmation a flicker re-acquires";
+  EXPECT_EQ(hits, 1);
+  const int frames_to_reacquire = run(3, hits);
+  EXPECT_EQ(hits, 0) << "with 3 frames the flicker never confirms";
+  EXPECT_EQ(frames_to_reacquire, 3) << "the steady target confirms on its third frame";
 }
 
 TEST(KcfTracker, AcceptsGreyAndBgrAndExposesTheResponse) {

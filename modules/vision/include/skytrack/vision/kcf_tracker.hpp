@@ -153,6 +153,12 @@ struct KcfParams {
   int redetect_scale_levels = 2;
   double redetect_scale_ratio = 1.35;
   int redetect_scale_after_frames = 30;
+  // Confirmation: a re-detection is accepted after redetect_confirm_frames frames in a row with a
+  // passing candidate within redetect_confirm_radius_factor target sizes of the last one (moved with
+  // the camera), as a radar tracker confirms a new track; a chance match on clutter while the target is
+  // hidden rarely passes twice in a row at one place. 1: the first passing candidate (seed 000). skytrack
+  int redetect_confirm_frames = 3;
+  double redetect_confirm_radius_factor = 0.5;
   detection::MotionDetectorParams motion;  // the moving-object detector (section "motion")
 
   template <class V>
@@ -213,6 +219,8 @@ struct KcfParams {
     v.field("redetect_scale_levels", redetect_scale_levels, 0, 10);
     v.field("redetect_scale_ratio", redetect_scale_ratio, 1.0, 4.0);
     v.field("redetect_scale_after_frames", redetect_scale_after_frames, 0, 1000000);
+    v.field("redetect_confirm_frames", redetect_confirm_frames, 1, 1000);
+    v.field("redetect_confirm_radius_factor", redetect_confirm_radius_factor, 0.0, 100.0);
     v.section("motion", motion);
   }
 };
@@ -294,6 +302,9 @@ class KcfTracker final : public Tracker {
   int sweep_index_ = 0;         // position in the widening search
   int scale_cycle_ = 0;         // position in the re-detection's scale cycle
   int lost_frames_ = 0;         // frames re-detected since the loss
+  int confirm_count_ = 0;       // frames in a row the candidate being confirmed passed (0: none)
+  cv::Point2d confirm_centre_px_;  // where it is
+  double confirm_scale_ = 1.0;     // at which size
   cv::Point2d velocity_px_;     // smoothed image displacement per frame while tracking
   double peak_average_ = 0.0;   // running average of the response peak while tracking (0: none yet)
   ColourModel colour_model_;    // verifies re-detection candidates
