@@ -654,10 +654,12 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   YAML::Node onboard(YAML::NodeType::Map);
   onboard["colour_recentre_weight"] = 0.15;
   onboard["keep_reference_peak"] = true;
+  onboard["redetect_confirm_frames"] = 3;
   (void)registry.add("kcf-onboard",
                      "kcf for the onboard closed loop (skytrack sim's default): also re-centres the box on the target's "
                      "colours and keeps the occlusion check's reference peak through a re-detection, which stop the "
-                     "drift after partial occlusions; below kcf on the real sequences (docs/BENCHMARKS.md)",
+                     "drift after partial occlusions, and confirms a re-detection over 3 frames; below kcf on the real "
+                     "sequences (docs/BENCHMARKS.md)",
                      make("kcf-onboard", onboard));
   YAML::Node paper(YAML::NodeType::Map);
   paper["colour_features"] = false;
@@ -667,7 +669,6 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   paper["scale_adaptation"] = false;
   paper["redetect_scale_levels"] = 0;
   paper["train_on_detection_sample"] = false;
-  paper["redetect_confirm_frames"] = 1;
   paper["motion"]["compensate_motion"] = false;
   (void)registry.add("kcf-paper",
                      "ablation of kcf: the paper's KCF (fHOG, cosine window, no scale) with seed 000's loss detection and "

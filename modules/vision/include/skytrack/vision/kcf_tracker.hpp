@@ -156,8 +156,9 @@ struct KcfParams {
   // Confirmation: a re-detection is accepted after redetect_confirm_frames frames in a row with a
   // passing candidate within redetect_confirm_radius_factor target sizes of the last one (moved with
   // the camera), as a radar tracker confirms a new track; a chance match on clutter while the target is
-  // hidden rarely passes twice in a row at one place. 1: the first passing candidate (seed 000). skytrack
-  int redetect_confirm_frames = 3;
+  // hidden rarely passes twice in a row at one place. 1: the first passing candidate (seed 000; kcf,
+  // whose 10 fps benchmark sequences lose more to the delay than they gain); kcf-onboard: 3. skytrack
+  int redetect_confirm_frames = 1;
   double redetect_confirm_radius_factor = 0.5;
   detection::MotionDetectorParams motion;  // the moving-object detector (section "motion")
 
