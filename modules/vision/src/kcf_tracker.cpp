@@ -253,7 +253,7 @@ void KcfTracker::kernel_correlation(const cv::Mat& xf, const cv::Mat& yf, cv::Ma
 
 void KcfTracker::train(const cv::Mat& frame, cv::Point2d centre, double scale, double rate) {
   extract(frame, centre, scale, xf_);
-  train_on_spectra(xf_, rate);
+  train_on_sample(rate);
 }
 
 void KcfTracker::translate_detection_sample(const Detection& d, cv::Point2d centre) {
@@ -263,8 +263,7 @@ void KcfTracker::translate_detection_sample(const Detection& d, cv::Point2d cent
   fft::translate(best_zf_, cells_.height, sx, sy, xf_);
 }
 
-void KcfTracker::train_on_spectra(const cv::Mat& xf, double rate) {
-  if (&xf != &xf_) xf.copyTo(xf_);
+void KcfTracker::train_on_sample(double rate) {
   kernel_correlation(xf_, xf_, kf_);
   fft::divide(yf_, kf_, params_.lambda, alphaf_);  // eq. 17: alpha^ = y^ / (k^xx + lambda)
   if (model_xf_.empty() || rate >= 1.0) {
@@ -569,7 +568,7 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
       if (rate > 0.0) {
         if (params_.train_on_detection_sample) {
           translate_detection_sample(d, centre_px_);
-          train_on_spectra(xf_, rate);
+          train_on_sample(rate);
         } else {
           train(frame, centre_px_, scale_, rate);
         }

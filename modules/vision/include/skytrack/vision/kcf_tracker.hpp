@@ -269,7 +269,7 @@ class KcfTracker final : public Tracker {
   Detection detect(const cv::Mat& frame, cv::Point2d centre, double scale);
   Detection locate(const cv::Mat& frame);
   void train(const cv::Mat& frame, cv::Point2d centre, double scale, double rate);
-  void train_on_spectra(const cv::Mat& xf, double rate);
+  void train_on_sample(double rate);  // learns from the spectra in xf_
   // best_zf_ (the spectra of detection d), translated so that `centre` is the window's centre, into xf_.
   void translate_detection_sample(const Detection& d, cv::Point2d centre);
   [[nodiscard]] cv::Rect2d box_at(cv::Point2d centre, double scale) const;
