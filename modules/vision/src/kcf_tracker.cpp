@@ -654,11 +654,15 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   onboard["colour_recentre_weight"] = 0.15;
   onboard["keep_reference_peak"] = true;
   onboard["redetect_confirm_frames"] = 3;
+  // Rings two target sizes apart: the window spans 2.5 (1 + padding), so they still cover the plane,
+  // and the same windows reach twice as far. A small target that walked on while the estimate went
+  // stale (seed 10 of the default scenario: 8 x 22 px, 150-230 px from its last place) is found.
+  onboard["search_step_factor"] = 2.0;
   (void)registry.add("kcf-onboard",
                      "kcf for the onboard closed loop (skytrack sim's default): also re-centres the box on the target's "
                      "colours and keeps the occlusion check's reference peak through a re-detection, which stop the "
-                     "drift after partial occlusions, and confirms a re-detection over 3 frames; below kcf on the real "
-                     "sequences (docs/BENCHMARKS.md)",
+                     "drift after partial occlusions, confirms a re-detection over 3 frames and searches twice as far; "
+                     "below kcf on the real sequences (docs/BENCHMARKS.md)",
                      make("kcf-onboard", onboard));
   YAML::Node paper(YAML::NodeType::Map);
   paper["colour_features"] = false;

@@ -493,7 +493,11 @@ TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
   ASSERT_TRUE(registry.contains("kcf-onboard"));
   auto onboard = registry.create("kcf-onboard");
   ASSERT_TRUE(onboard.ok());
-  EXPECT_GT(dynamic_cast<KcfTracker*>(onboard->get())->params().colour_recentre_weight, 0.0);
+  const KcfParams& op = dynamic_cast<KcfTracker*>(onboard->get())->params();
+  EXPECT_GT(op.colour_recentre_weight, 0.0);
+  EXPECT_TRUE(op.keep_reference_peak);
+  EXPECT_EQ(op.redetect_confirm_frames, 3);
+  EXPECT_EQ(op.search_step_factor, 2.0);
   auto t = registry.create("kcf", YAML::Load("{loss_threshold: 0.2, uncertain_threshold: 0.3, motion: {diff_threshold: 20}}"));
   ASSERT_TRUE(t.ok()) << t.error().message;
   EXPECT_EQ((*t)->name(), "kcf");

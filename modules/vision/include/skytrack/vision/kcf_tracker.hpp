@@ -141,7 +141,7 @@ struct KcfParams {
   int max_candidates = 8;            // windows scored per frame while lost (blobs first, then the widening search)
   double min_blob_area_ratio = 0.02; // blobs smaller than this x target area are ignored
   double max_blob_area_ratio = 16.0; // blobs larger than this x target area are ignored
-  double search_step_factor = 1.0;   // widening search: ring spacing in target sizes
+  double search_step_factor = 1.0;   // widening search: ring spacing in target sizes (kcf-onboard: 2, see there)
   double max_search_radius_factor = 8.0;  // widening search: largest ring, in target sizes; then it restarts
   // Re-detection over scales: without a scale hint the size of a target seen again is unknown (it may
   // have walked far off while hidden), so frame k scores its candidates at the last size times
