@@ -93,12 +93,21 @@ void translate(const cv::Mat& spectra, int plane_rows, double dx, double dy, cv:
   std::vector<std::complex<float>> ramp_x(static_cast<std::size_t>(W)), ramp_y(static_cast<std::size_t>(H));
   for (int c = 0; c < W; ++c) ramp_x[static_cast<std::size_t>(c)] = std::polar(1.0f, static_cast<float>(2.0 * CV_PI * signed_freq(c, W) * dx / W));
   for (int r = 0; r < H; ++r) ramp_y[static_cast<std::size_t>(r)] = std::polar(1.0f, static_cast<float>(2.0 * CV_PI * signed_freq(r, H) * dy / H));
+  // The 2-D ramp once, then one plain complex product per element of every plane (std::complex's
+  // operator* would check each product for NaN, on the tracker's per-frame path).
+  std::vector<std::complex<float>> ramp(static_cast<std::size_t>(H) * static_cast<std::size_t>(W));
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c)
+      ramp[static_cast<std::size_t>(r * W + c)] = ramp_x[static_cast<std::size_t>(c)] * ramp_y[static_cast<std::size_t>(r)];
   out.create(spectra.size(), CV_32FC2);
   for (int row = 0; row < spectra.rows; ++row) {
-    const auto* in = spectra.ptr<std::complex<float>>(row);
-    auto* o = out.ptr<std::complex<float>>(row);
-    const std::complex<float> ry = ramp_y[static_cast<std::size_t>(row % H)];
-    for (int c = 0; c < W; ++c) o[c] = in[c] * (ramp_x[static_cast<std::size_t>(c)] * ry);
+    const auto* in = spectra.ptr<cv::Vec2f>(row);
+    auto* o = out.ptr<cv::Vec2f>(row);
+    const std::complex<float>* rr = ramp.data() + static_cast<std::size_t>(row % H) * static_cast<std::size_t>(W);
+    for (int c = 0; c < W; ++c) {
+      const float a = in[c][0], b = in[c][1], x = rr[c].real(), y = rr[c].imag();
+      o[c] = cv::Vec2f(a * x - b * y, a * y + b * x);
+    }
   }
 }
 

@@ -393,14 +393,13 @@ KcfTracker::Detection KcfTracker::locate(const cv::Mat& frame) {
 bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   motion_ = {};
   if (auto det = detector_.detect(frame); det) motion_ = std::move(*det);
-  // Carry the last known position along with the camera's image motion.
-  const cv::Matx33d& H = motion_.H_cur_prev;
-  const cv::Vec3d p = H * cv::Vec3d(search_centre_px_.x, search_centre_px_.y, 1.0);
-  if (std::abs(p[2]) > 1e-9) search_centre_px_ = cv::Point2d(p[0] / p[2], p[1] / p[2]);
-  if (confirm_count_ > 0) {
-    const cv::Vec3d q = H * cv::Vec3d(confirm_centre_px_.x, confirm_centre_px_.y, 1.0);
-    if (std::abs(q[2]) > 1e-9) confirm_centre_px_ = cv::Point2d(q[0] / q[2], q[1] / q[2]);
-  }
+  // Carry the last known position (and a candidate being confirmed) along with the camera's image motion.
+  auto carry = [&H = motion_.H_cur_prev](cv::Point2d& pt) {
+    const cv::Vec3d p = H * cv::Vec3d(pt.x, pt.y, 1.0);
+    if (std::abs(p[2]) > 1e-9) pt = cv::Point2d(p[0] / p[2], p[1] / p[2]);
+  };
+  carry(search_centre_px_);
+  if (confirm_count_ > 0) carry(confirm_centre_px_);
   // The estimator knows better where a target that walked on behind an occluder is now.
   if (hint_.centre_px) search_centre_px_ = *hint_.centre_px;
   // ... and how big it is now: candidates at that size. Without it, one size of the scale cycle a frame.
