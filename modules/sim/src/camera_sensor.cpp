@@ -179,6 +179,11 @@ SKYTRACK_SIM_CLONES void noise_row(const NoiseRow& r) {
   for (int i = 0; i < n; ++i) out[i] = noise_value(in[i], z[i], gain, var0, var_per_dn, z_unit);
 }
 
+// The reference: one value at a time, not vectorised.
+__attribute__((optimize("no-tree-vectorize"))) void noise_row_scalar(const NoiseRow& r) {
+  for (int i = 0; i < r.n; ++i) r.out[i] = noise_value(r.in[i], r.z[i], r.gain, r.var0, r.var_per_dn, r.z_unit);
+}
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #define SKYTRACK_NOISE_AVX512 1
 // The same operations, 16 bytes at a time, written out: GCC's vectorisation of the loop above spends
@@ -205,12 +210,51 @@ __attribute__((target("avx512f"))) void noise_row_avx512(const NoiseRow& r) {
   for (; i < r.n; ++i) r.out[i] = noise_value(r.in[i], r.z[i], r.gain, r.var0, r.var_per_dn, r.z_unit);
 }
 #pragma GCC diagnostic pop
+
+// The same operations 8 at a time, 32 bytes an iteration. GCC's AVX2 clone of the loop above spends most
+// of its time widening and narrowing one byte lane at a time (0.60 -> 0.35 ms a frame on an AVX2-only
+// AMD EPYC). Packing with unsigned saturation is exact: every value is already in [0, 255].
+#define SKYTRACK_NOISE_AVX2 1
+__attribute__((target("avx2"))) inline __m256i noise_lanes_avx2(__m256i in32, __m256i z32, __m256 gain, __m256 var0, __m256 var_per_dn,
+                                                              __m256 z_unit) {
+  const __m256 magic = _mm256_set1_ps(kRoundMagic), c255 = _mm256_set1_ps(255.0f);
+  const __m256 x = _mm256_cvtepi32_ps(in32), zf = _mm256_cvtepi32_ps(z32);
+  __m256 e = _mm256_sub_ps(_mm256_add_ps(_mm256_mul_ps(x, gain), magic), magic);
+  e = _mm256_min_ps(e, c255);
+  const __m256 sd = _mm256_sqrt_ps(_mm256_add_ps(var0, _mm256_mul_ps(var_per_dn, e)));
+  __m256 o = _mm256_sub_ps(_mm256_add_ps(_mm256_add_ps(e, _mm256_mul_ps(sd, _mm256_mul_ps(zf, z_unit))), magic), magic);
+  o = _mm256_min_ps(_mm256_max_ps(o, _mm256_setzero_ps()), c255);
+  return _mm256_cvttps_epi32(o);
+}
+
+__attribute__((target("avx2"))) void noise_row_avx2(const NoiseRow& r) {
+  const __m256 gain = _mm256_set1_ps(r.gain), var0 = _mm256_set1_ps(r.var0), var_per_dn = _mm256_set1_ps(r.var_per_dn);
+  const __m256 z_unit = _mm256_set1_ps(r.z_unit);
+  const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+  int i = 0;
+  for (; i + 32 <= r.n; i += 32) {
+    const __m256i xin = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.in + i));
+    const __m256i zin = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.z + i));
+    const __m128i xl = _mm256_castsi256_si128(xin), xh = _mm256_extracti128_si256(xin, 1);
+    const __m128i zl = _mm256_castsi256_si128(zin), zh = _mm256_extracti128_si256(zin, 1);
+    const __m256i o0 = noise_lanes_avx2(_mm256_cvtepu8_epi32(xl), _mm256_cvtepi8_epi32(zl), gain, var0, var_per_dn, z_unit);
+    const __m256i o1 = noise_lanes_avx2(_mm256_cvtepu8_epi32(_mm_srli_si128(xl, 8)), _mm256_cvtepi8_epi32(_mm_srli_si128(zl, 8)), gain,
+                                        var0, var_per_dn, z_unit);
+    const __m256i o2 = noise_lanes_avx2(_mm256_cvtepu8_epi32(xh), _mm256_cvtepi8_epi32(zh), gain, var0, var_per_dn, z_unit);
+    const __m256i o3 = noise_lanes_avx2(_mm256_cvtepu8_epi32(_mm_srli_si128(xh, 8)), _mm256_cvtepi8_epi32(_mm_srli_si128(zh, 8)), gain,
+                                        var0, var_per_dn, z_unit);
+    // packs work within 128-bit halves: the result holds 4-byte groups in the order 0 2 4 6 1 3 5 7 ...
+    const __m256i p = _mm256_packus_epi16(_mm256_packus_epi32(o0, o1), _mm256_packus_epi32(o2, o3));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(r.out + i), _mm256_permutevar8x32_epi32(p, order));
+  }
+  for (; i < r.n; ++i) r.out[i] = noise_value(r.in[i], r.z[i], r.gain, r.var0, r.var_per_dn, r.z_unit);
+}
 #endif
 
 }  // namespace
 
 void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index,
-                       cv::Mat& bgr_out) {
+                       cv::Mat& bgr_out, Path path) {
   CV_Assert(rgba.type() == CV_8UC4);
   cv::cvtColor(rgba, bgr_, cv::COLOR_RGBA2BGR);
   if (noise.read_sigma_dn == 0.0 && noise.shot_gain_dn == 0.0) {
@@ -229,10 +273,11 @@ void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams&
              static_cast<float>(noise.read_sigma_dn * noise.read_sigma_dn),
              static_cast<float>(noise.shot_gain_dn),
              static_cast<float>(1.0 / kZScale)};
-  void (*row)(const NoiseRow&) = &noise_row;
+  void (*row)(const NoiseRow&) = path == Path::kPortable ? &noise_row_scalar : &noise_row;
 #if defined(SKYTRACK_NOISE_AVX512)
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512) row = &noise_row_avx512;
+  static const bool avx512 = __builtin_cpu_supports("avx512f"), avx2 = __builtin_cpu_supports("avx2");
+  if (path == Path::kBest && avx512) row = &noise_row_avx512;
+  else if (path == Path::kBest && avx2) row = &noise_row_avx2;
 #endif
   for (int y = 0; y < rgba.rows; ++y) {
     r.in = bgr_.ptr<uint8_t>(y);

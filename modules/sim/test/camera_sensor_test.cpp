@@ -50,6 +50,24 @@ TEST(ImageNoise, FramesAreReproducibleAndDiffer) {
   EXPECT_GT(cv::norm(a1, a2, cv::NORM_L1), 0.0);
 }
 
+TEST(ImageNoise, VectorisedPassGivesThePortableBytes) {
+  // Every input level, odd widths (vector tails), gains that saturate, and the clipping at 0 and 255.
+  cv::Mat img(37, 203, CV_8UC4);
+  cv::randu(img, 0, 256);
+  for (int x = 0; x < 256 && x < img.cols; ++x) img.at<cv::Vec4b>(0, x) = cv::Vec4b(uint8_t(x), uint8_t(255 - x), uint8_t(x), 255);
+  ImageNoise n(img.cols, img.rows, 3);
+  for (const double gain : {0.3, 1.0, 1.37, 4.0}) {
+    for (const ImageNoiseParams p : {ImageNoiseParams{}, ImageNoiseParams{8.0, 0.5}}) {
+      for (uint64_t frame = 0; frame < 4; ++frame) {
+        cv::Mat best, portable;
+        n.apply(img, gain, p, frame, best, ImageNoise::Path::kBest);
+        n.apply(img, gain, p, frame, portable, ImageNoise::Path::kPortable);
+        ASSERT_EQ(cv::norm(best, portable, cv::NORM_INF), 0.0) << "gain " << gain << ", frame " << frame;
+      }
+    }
+  }
+}
+
 TEST(MotionBlur, KernelIsNormalisedAndAlongTheMotion) {
   EXPECT_EQ(motion_blur_kernel(Vec2(0.2, 0.1)).total(), 1u);
   const cv::Mat k = motion_blur_kernel(Vec2(6.0, 0.0));

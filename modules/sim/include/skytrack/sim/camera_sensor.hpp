@@ -120,12 +120,15 @@ class MotionBlurFilter {
 // at +-7.9). z comes from a bank of 4 noise planes drawn once from Rng(seed, "camera_noise"); each frame
 // reads a window of one plane chosen by a hash of (seed, frame index), so frames are reproducible one by
 // one and their noise is independent up to the 1/4356 chance that two frames pick the same window.
-// One fused pass after the colour conversion (about 0.1 ms at 640x360 with AVX-512; the same bytes
-// with AVX2 or SSE2). RGBA in, BGR out.
+// One fused pass after the colour conversion (about 0.1 ms at 640x360 with AVX-512, 0.35 ms with AVX2;
+// the same bytes with any instruction set). RGBA in, BGR out.
 class ImageNoise {
  public:
   ImageNoise(int width_px, int height_px, uint64_t seed);
-  void apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index, cv::Mat& bgr_out);
+  // `path`: the fastest code this CPU runs, or the plain scalar loop (the same bytes; a test compares them).
+  enum class Path { kBest, kPortable };
+  void apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index, cv::Mat& bgr_out,
+             Path path = Path::kBest);
 
  private:
   static constexpr int kPlanes = 4;
