@@ -12,6 +12,11 @@ skytrack_add_module(NAME vision
   PRIVATE_DEPS opencv_tracking opencv_video
 )
 
+# fHOG's per-pixel square roots vectorise only without errno (their arguments are sums of squares).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/fhog.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+endif()
+
 skytrack_add_test(NAME vision_test
   SOURCES test/tracker_registry_test.cpp
   DEPS skytrack::vision)

@@ -53,6 +53,7 @@ Status MotionDetector::validate(const MotionDetectorParams& p) {
 void MotionDetector::reset() {
   prev_.release();
   prev_full_size_ = {};
+  prev_pyramid_in_cur_ = false;
 }
 
 Status MotionDetector::to_working(const cv::Mat& frame, cv::Mat& grey_out) {
@@ -76,6 +77,7 @@ Status MotionDetector::to_working(const cv::Mat& frame, cv::Mat& grey_out) {
 }
 
 Status MotionDetector::remember(const cv::Mat& frame) {
+  prev_pyramid_in_cur_ = false;
   if (auto s = to_working(frame, prev_); !s) return s;
   prev_full_size_ = frame.size();
   return {};
@@ -91,8 +93,16 @@ void MotionDetector::estimate_motion(const cv::Mat& prev, const cv::Mat& cur, Mo
   if (pts_prev_.size() < 3) return;  // blank scene: plain frame difference
 
   const cv::Size win(params_.lk_window_px, params_.lk_window_px);
-  const int levels = cv::buildOpticalFlowPyramid(prev, pyr_prev_, win, params_.lk_pyramid_levels);
+  // On consecutive detections the previous frame's pyramid was built as the current one last time.
+  int levels = prev_pyramid_levels_;
+  if (prev_pyramid_in_cur_) {
+    std::swap(pyr_prev_, pyr_cur_);
+  } else {
+    levels = cv::buildOpticalFlowPyramid(prev, pyr_prev_, win, params_.lk_pyramid_levels);
+  }
   cv::buildOpticalFlowPyramid(cur, pyr_cur_, win, levels);
+  pyramid_built_ = true;
+  prev_pyramid_levels_ = levels;
   const cv::TermCriteria term(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 0.03);
   cv::calcOpticalFlowPyrLK(pyr_prev_, pyr_cur_, pts_prev_, pts_cur_, status_, err_, win, levels, term);
   pts_back_ = pts_prev_;
@@ -187,10 +197,12 @@ Result<MotionDetection> MotionDetector::detect(const cv::Mat& frame) {
   if (prev_.empty() || prev_full_size_ != frame.size()) {
     std::swap(prev_, cur_);
     prev_full_size_ = frame.size();
+    prev_pyramid_in_cur_ = false;
     return out;
   }
 
   cv::Matx33d H_work;
+  pyramid_built_ = false;
   estimate_motion(prev_, cur_, out, H_work);
   out.H_cur_prev = scaling(1.0 / scale_) * H_work * scaling(scale_);
 
@@ -261,6 +273,7 @@ Result<MotionDetection> MotionDetector::detect(const cv::Mat& frame) {
 
   std::swap(prev_, cur_);
   prev_full_size_ = frame.size();
+  prev_pyramid_in_cur_ = pyramid_built_;
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <tuple>
 
 #include "skytrack/core/params.hpp"
 #include "skytrack/core/random.hpp"
@@ -110,6 +111,30 @@ TEST(MotionDetector, FindsObjectOverRotatedAndTranslatedBackground) {
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->model, MotionModel::kHomography);
   expect_object_only(*r, cv::Rect2d(a, scene.object.size()), cv::Rect2d(b, scene.object.size()), scene.object.size().area());
+}
+
+TEST(MotionDetector, ConsecutiveDetectionsGiveWhatAFreshDetectorGives) {
+  // detect() reuses the previous frame's pyramid from its last call; remember() in between drops it.
+  Scene scene;
+  const cv::Mat f0 = scene.frame(0, 0, 0, {300, 200}), f1 = scene.frame(0.5, 3.0, -2.0, {306, 203});
+  const cv::Mat f2 = scene.frame(1.0, 6.0, -4.0, {312, 206}), f3 = scene.frame(1.5, 9.0, -6.0, {318, 209});
+  MotionDetector chained;
+  ASSERT_TRUE(chained.detect(f0).ok());
+  ASSERT_TRUE(chained.detect(f1).ok());
+  auto a2 = chained.detect(f2);
+  ASSERT_TRUE(chained.remember(f2).ok());
+  auto a3 = chained.detect(f3);
+  for (auto [prev, cur, got] : {std::tuple{&f1, &f2, &a2}, std::tuple{&f2, &f3, &a3}}) {
+    MotionDetector fresh;
+    ASSERT_TRUE(fresh.remember(*prev).ok());
+    auto want = fresh.detect(*cur);
+    ASSERT_TRUE(got->ok() && want.ok());
+    EXPECT_EQ((*got)->model, want->model);
+    EXPECT_EQ((*got)->inliers, want->inliers);
+    EXPECT_EQ(cv::norm(cv::Mat((*got)->H_cur_prev), cv::Mat(want->H_cur_prev), cv::NORM_INF), 0.0);
+    ASSERT_EQ((*got)->blobs.size(), want->blobs.size());
+    for (std::size_t i = 0; i < want->blobs.size(); ++i) EXPECT_EQ((*got)->blobs[i].centroid_px, want->blobs[i].centroid_px);
+  }
 }
 
 TEST(MotionDetector, WithoutCompensationTheBackgroundMoves) {

@@ -392,7 +392,11 @@ KcfTracker::Detection KcfTracker::locate(const cv::Mat& frame) {
 
 bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   motion_ = {};
-  if (auto det = detector_.detect(frame); det) motion_ = std::move(*det);
+  // On the frames in between, the detector neither detects nor remembers: its next difference (and the
+  // camera motion carried below) spans them.
+  if (lost_frames_ % params_.redetect_motion_interval_frames == 0) {
+    if (auto det = detector_.detect(frame); det) motion_ = std::move(*det);
+  }
   // Carry the last known position (and a candidate being confirmed) along with the camera's image motion.
   auto carry = [&H = motion_.H_cur_prev](cv::Point2d& pt) {
     const cv::Vec3d p = H * cv::Vec3d(pt.x, pt.y, 1.0);
@@ -657,6 +661,7 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   // and the same windows reach twice as far. A small target that walked on while the estimate went
   // stale (seed 10 of the default scenario: 8 x 22 px, 150-230 px from its last place) is found.
   onboard["search_step_factor"] = 2.0;
+  onboard["redetect_motion_interval_frames"] = 2;
   (void)registry.add("kcf-onboard",
                      "kcf for the onboard closed loop (skytrack sim's default): also re-centres the box on the target's "
                      "colours and keeps the occlusion check's reference peak through a re-detection, which stop the "

@@ -232,7 +232,13 @@ TEST(KcfTracker, RedetectsReappearanceElsewhereWithCameraMotion) {
   };
   auto in_view = [&](int k) { return (truth(k) & cv::Rect2d(0, 0, frame_size.width, frame_size.height)).area() > 0; };
 
-  KcfTracker kcf;
+  // The moving-object detector on every lost frame (seed 000), and on every second one (kcf-onboard):
+  // its difference then spans two frames, and the camera motion it carries the search with too.
+  for (const int interval : {1, 2}) {
+  SCOPED_TRACE("redetect_motion_interval_frames " + std::to_string(interval));
+  KcfParams p;
+  p.redetect_motion_interval_frames = interval;
+  KcfTracker kcf(p);
   ASSERT_TRUE(kcf.init(frame(0), truth(0)).ok());
   int lost_at = -1, reacquired_at = -1;
   for (int k = 1; k < 50; ++k) {
@@ -253,7 +259,8 @@ TEST(KcfTracker, RedetectsReappearanceElsewhereWithCameraMotion) {
   }
   EXPECT_GE(lost_at, 20);
   EXPECT_GE(reacquired_at, 35);
-  EXPECT_LE(reacquired_at, 38) << "the reappearance was not re-detected quickly";
+  EXPECT_LE(reacquired_at, 37 + interval) << "the reappearance was not re-detected quickly";
+  }
 }
 
 // A colour target walks behind an occluder whose texture has the same shapes in other colours (a
@@ -498,6 +505,7 @@ TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
   EXPECT_TRUE(op.keep_reference_peak);
   EXPECT_EQ(op.redetect_confirm_frames, 3);
   EXPECT_EQ(op.search_step_factor, 2.0);
+  EXPECT_EQ(op.redetect_motion_interval_frames, 2);
   auto t = registry.create("kcf", YAML::Load("{loss_threshold: 0.2, uncertain_threshold: 0.3, motion: {diff_threshold: 20}}"));
   ASSERT_TRUE(t.ok()) << t.error().message;
   EXPECT_EQ((*t)->name(), "kcf");

@@ -144,6 +144,11 @@ class MotionDetector {
   std::vector<unsigned char> status_, status_back_;
   std::vector<float> err_;
   std::vector<cv::Mat> pyr_prev_, pyr_cur_;
+  // pyr_cur_ holds the pyramid of prev_ (built by the last detect(), whose frame prev_ now is): the next
+  // detect() reuses it instead of building it again.
+  bool prev_pyramid_in_cur_ = false;
+  bool pyramid_built_ = false;  // this detect() built pyr_cur_
+  int prev_pyramid_levels_ = 0;
 };
 
 }  // namespace skytrack::detection

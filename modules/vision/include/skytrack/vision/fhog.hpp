@@ -65,7 +65,10 @@ class Fhog {
   int orientations_;
   std::vector<float> cos_, sin_;
   std::vector<float> hist_;   // (padded) cells x 2O, bilinear votes
-  std::vector<float> energy_; // cells
+  std::vector<float> row_hist_;  // two one-row histograms (even and odd pixels), horizontal votes
+  std::vector<float> hist_bins_; // the map's cells, bin-major: 2O x cells
+  std::vector<float> energy_; // cells, padded by one repeated border cell
+  std::vector<float> norm_;   // the four normalisers, 4 x cells
   std::vector<float> grad_;   // gradient x, y and magnitude of the current row
   std::vector<int> bin_;      // orientation bin of each pixel of the current row
   std::vector<int> col_cell_;     // per column: first cell it votes into

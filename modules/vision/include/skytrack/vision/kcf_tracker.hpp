@@ -160,6 +160,12 @@ struct KcfParams {
   // whose 10 fps benchmark sequences lose more to the delay than they gain); kcf-onboard: 3. skytrack
   int redetect_confirm_frames = 1;
   double redetect_confirm_radius_factor = 0.5;
+  // While lost, the moving-object detector runs on every redetect_motion_interval_frames-th frame only,
+  // differencing against the frame it last saw (so the camera motion it reports spans the skipped
+  // frames); the candidates are scored every frame. It is most of the cost of a lost frame (17 ms of
+  // 21 ms at 640x360). 1: every frame (seed 000; kcf); kcf-onboard: 2, at 30 fps a target's motion over
+  // two frames also stands out better from the noise. skytrack
+  int redetect_motion_interval_frames = 1;
   detection::MotionDetectorParams motion;  // the moving-object detector (section "motion")
 
   template <class V>
@@ -222,6 +228,7 @@ struct KcfParams {
     v.field("redetect_scale_after_frames", redetect_scale_after_frames, 0, 1000000);
     v.field("redetect_confirm_frames", redetect_confirm_frames, 1, 1000);
     v.field("redetect_confirm_radius_factor", redetect_confirm_radius_factor, 0.0, 100.0);
+    v.field("redetect_motion_interval_frames", redetect_motion_interval_frames, 1, 100);
     v.section("motion", motion);
   }
 };
