@@ -30,7 +30,48 @@ ScaleFilter::ScaleFilter(ScaleFilterParams params, bool grey_hog) : params_(para
     ys.at<float>(0, n) = float(std::exp(-0.5 * (n - c) * (n - c) / (sigma * sigma)));
   }
   fft::forward(ys, yf_, true);
+  twiddle_cos_.resize(std::size_t(S));
+  twiddle_sin_.resize(std::size_t(S));
+  for (int j = 0; j < S; ++j) {
+    twiddle_cos_[std::size_t(j)] = float(std::cos(2.0 * M_PI * j / S));
+    twiddle_sin_[std::size_t(j)] = float(std::sin(2.0 * M_PI * j / S));
+  }
 }
+
+namespace {
+
+// Bilinear resampling of an axis-aligned region of a grey image (borders replicated): output pixel
+// (u, v) is the image at pixel-centre coordinates (x0 + u sx, y0 + v sy). The scale samples need
+// nothing more than this, and cv::warpAffine's set-up costs more than the few hundred pixels of a
+// sample (9 of its 17 us per sample).
+void resample_grey(const cv::Mat& img, double x0, double y0, double sx, double sy, cv::Size out_size, cv::Mat& out,
+                   std::vector<int>& cols, std::vector<float>& weights) {
+  out.create(out_size, CV_8UC1);
+  const int W = img.cols, H = img.rows;
+  cols.resize(std::size_t(2 * out_size.width));
+  weights.resize(std::size_t(out_size.width));
+  for (int u = 0; u < out_size.width; ++u) {
+    const double x = x0 + u * sx, fx = std::floor(x);
+    cols[std::size_t(2 * u)] = std::clamp(int(fx), 0, W - 1);
+    cols[std::size_t(2 * u + 1)] = std::clamp(int(fx) + 1, 0, W - 1);
+    weights[std::size_t(u)] = float(x - fx);
+  }
+  for (int v = 0; v < out_size.height; ++v) {
+    const double y = y0 + v * sy, fy = std::floor(y);
+    const uchar* r0 = img.ptr<uchar>(std::clamp(int(fy), 0, H - 1));
+    const uchar* r1 = img.ptr<uchar>(std::clamp(int(fy) + 1, 0, H - 1));
+    const float wy = float(y - fy);
+    uchar* o = out.ptr<uchar>(v);
+    for (int u = 0; u < out_size.width; ++u) {
+      const int a = cols[std::size_t(2 * u)], b = cols[std::size_t(2 * u + 1)];
+      const float wx = weights[std::size_t(u)];
+      const float top = r0[a] + wx * (r0[b] - r0[a]), bottom = r1[a] + wx * (r1[b] - r1[a]);
+      o[u] = cv::saturate_cast<uchar>(top + wy * (bottom - top));
+    }
+  }
+}
+
+}  // namespace
 
 void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d target) {
   const int S = params_.scale_count;
@@ -39,9 +80,11 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
                          std::max(1, int(std::lround(model_px_.height * largest * kBaseOversample))));
   sampler_.sample(image, centre, cv::Size2d(target.width * largest, target.height * largest), base_px, base_);
   const cv::Mat* base = &base_;
-  if (grey_hog_ && base_.channels() == 3) {
-    cv::cvtColor(base_, grey_base_, cv::COLOR_BGR2GRAY);
-    base = &grey_base_;
+  if (base_.channels() == 3) {
+    if (grey_hog_) {
+      cv::cvtColor(base_, grey_base_, cv::COLOR_BGR2GRAY);
+      base = &grey_base_;
+    }
   }
   const cv::Point2d base_centre(base_px.width / 2.0, base_px.height / 2.0);
   // Base pixels per target pixel, per axis.
@@ -49,36 +92,76 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
   int d = 0;
   for (int n = 0; n < S; ++n) {
     const double f = factors_[std::size_t(n)];
-    sampler_.sample(*base, base_centre, cv::Size2d(target.width * f * bx, target.height * f * by), model_px_, patch_);
+    const double rw = target.width * f * bx, rh = target.height * f * by;  // the sample's region, base pixels
+    if (base->type() == CV_8UC1) {
+      const double sx = rw / model_px_.width, sy = rh / model_px_.height;
+      resample_grey(*base, base_centre.x - rw / 2.0 + 0.5 * sx - 0.5, base_centre.y - rh / 2.0 + 0.5 * sy - 0.5, sx, sy, model_px_, patch_,
+                    cols_, weights_);
+    } else {
+      sampler_.sample(*base, base_centre, cv::Size2d(rw, rh), model_px_, patch_);
+    }
     (void)fhog_.compute(patch_, hog_);  // model_px_ holds at least one cell: cannot fail
     if (n == 0) {
       d = int(hog_.total());
-      features_.create(d, S, CV_32F);
+      features_.create(S, d, CV_32F);
     }
+    // Row n of the S x d feature matrix: the sample's features, weighted by the scale window.
     const float* h = hog_.ptr<float>();
     const float w = window_[std::size_t(n)];
-    for (int i = 0; i < d; ++i) features_.at<float>(i, n) = h[i] * w;
+    float* row = features_.ptr<float>(n);
+    for (int i = 0; i < d; ++i) row[i] = h[i] * w;
   }
-  fft::forward(features_, spectra_, true);
+  transform_scales();
+}
+
+// The DFT along the scale axis of every feature (column), directly: S is small and odd (17), where
+// cv::dft on d rows of S values cost 136 us a call (16 us here). Real input, so X[S - k] = conj(X[k]).
+void ScaleFilter::transform_scales() {
+  const int S = features_.rows, d = features_.cols;
+  spectra_.create(S, d, CV_32FC2);
+  re_.assign(std::size_t(d), 0.0f);
+  im_.assign(std::size_t(d), 0.0f);
+  for (int k = 0; k <= S / 2; ++k) {
+    std::fill(re_.begin(), re_.end(), 0.0f);
+    std::fill(im_.begin(), im_.end(), 0.0f);
+    float* __restrict re = re_.data();
+    float* __restrict im = im_.data();
+    for (int m = 0; m < S; ++m) {
+      const float c = twiddle_cos_[std::size_t((k * m) % S)], sn = twiddle_sin_[std::size_t((k * m) % S)];
+      const float* __restrict x = features_.ptr<float>(m);
+      for (int i = 0; i < d; ++i) {
+        re[i] += c * x[i];
+        im[i] -= sn * x[i];
+      }
+    }
+    cv::Vec2f* out = spectra_.ptr<cv::Vec2f>(k);
+    for (int i = 0; i < d; ++i) out[i] = cv::Vec2f(re[i], im[i]);
+    if (k > 0) {
+      cv::Vec2f* mirror = spectra_.ptr<cv::Vec2f>(S - k);
+      for (int i = 0; i < d; ++i) mirror[i] = cv::Vec2f(re[i], -im[i]);
+    }
+  }
 }
 
 void ScaleFilter::learn(bool first) {
-  const int S = params_.scale_count, d = spectra_.rows;
+  const int S = spectra_.rows, d = spectra_.cols;
   cv::Mat& num = new_num_;
   cv::Mat& den = new_den_;
-  num.create(d, S, CV_32FC2);
+  num.create(S, d, CV_32FC2);
   den.create(1, S, CV_32FC2);
-  den.setTo(cv::Scalar::all(0));
   const cv::Vec2f* y = yf_.ptr<cv::Vec2f>();
   cv::Vec2f* pd = den.ptr<cv::Vec2f>();
-  for (int i = 0; i < d; ++i) {
-    const cv::Vec2f* x = spectra_.ptr<cv::Vec2f>(i);
-    cv::Vec2f* pn = num.ptr<cv::Vec2f>(i);
-    for (int n = 0; n < S; ++n) {
+  for (int n = 0; n < S; ++n) {
+    const cv::Vec2f* x = spectra_.ptr<cv::Vec2f>(n);
+    cv::Vec2f* pn = num.ptr<cv::Vec2f>(n);
+    const float yr = y[n][0], yi = y[n][1];
+    float energy = 0.0f;
+    for (int i = 0; i < d; ++i) {
       // Y conj(X)
-      pn[n] = cv::Vec2f(y[n][0] * x[n][0] + y[n][1] * x[n][1], y[n][1] * x[n][0] - y[n][0] * x[n][1]);
-      pd[n][0] += x[n][0] * x[n][0] + x[n][1] * x[n][1];
+      pn[i] = cv::Vec2f(yr * x[i][0] + yi * x[i][1], yi * x[i][0] - yr * x[i][1]);
+      energy += x[i][0] * x[i][0] + x[i][1] * x[i][1];
     }
+    pd[n] = cv::Vec2f(energy, 0.0f);
   }
   if (first || num_.size() != num.size()) {
     num.copyTo(num_);
@@ -101,18 +184,20 @@ void ScaleFilter::init(const cv::Mat& image, cv::Point2d centre, cv::Size2d targ
 
 double ScaleFilter::estimate(const cv::Mat& image, cv::Point2d centre, cv::Size2d target) {
   SKYTRACK_CHECK(initialised(), "ScaleFilter::estimate before init");
-  const int S = params_.scale_count, d = spectra_.rows;
+  const int S = params_.scale_count;
   sample(image, centre, target);
+  const int d = spectra_.cols;
   row_sum_.create(1, S, CV_32FC2);
-  row_sum_.setTo(cv::Scalar::all(0));
   cv::Vec2f* acc = row_sum_.ptr<cv::Vec2f>();
-  for (int i = 0; i < d; ++i) {
-    const cv::Vec2f* a = num_.ptr<cv::Vec2f>(i);
-    const cv::Vec2f* z = spectra_.ptr<cv::Vec2f>(i);
-    for (int n = 0; n < S; ++n) {
-      acc[n][0] += a[n][0] * z[n][0] - a[n][1] * z[n][1];
-      acc[n][1] += a[n][0] * z[n][1] + a[n][1] * z[n][0];
+  for (int n = 0; n < S; ++n) {
+    const cv::Vec2f* a = num_.ptr<cv::Vec2f>(n);
+    const cv::Vec2f* z = spectra_.ptr<cv::Vec2f>(n);
+    float re = 0.0f, im = 0.0f;
+    for (int i = 0; i < d; ++i) {
+      re += a[i][0] * z[i][0] - a[i][1] * z[i][1];
+      im += a[i][0] * z[i][1] + a[i][1] * z[i][0];
     }
+    acc[n] = cv::Vec2f(re, im);
   }
   fft::divide(row_sum_, den_, params_.lambda, quotient_);
   fft::inverse_real(quotient_, response_, true);

@@ -57,7 +57,8 @@ class ScaleFilter {
   [[nodiscard]] const cv::Mat& last_response() const { return response_; }  // 1 x S, centre index = no change
 
  private:
-  void sample(const cv::Mat& image, cv::Point2d centre_px, cv::Size2d target_px);  // fills features_ (d x S) and spectra_
+  void sample(const cv::Mat& image, cv::Point2d centre_px, cv::Size2d target_px);  // fills features_ (S x d) and spectra_
+  void transform_scales();  // spectra_ = DFT of features_ along the scale axis
   void learn(bool first);
 
   ScaleFilterParams params_;
@@ -68,9 +69,13 @@ class ScaleFilter {
   std::vector<float> window_;    // Hann over the S scales
   cv::Size model_px_;            // model patch size
   cv::Mat yf_;                   // 1 x S label spectrum
-  cv::Mat num_;                  // d x S numerator spectrum (Y conj(X))
+  cv::Mat num_;                  // S x d numerator spectrum (Y conj(X)), one row per scale frequency
   cv::Mat den_;                  // 1 x S denominator spectrum (sum |X|^2)
   cv::Mat base_, grey_base_, patch_, hog_, features_, spectra_, row_sum_, quotient_, response_, new_num_, new_den_;
+  std::vector<float> twiddle_cos_, twiddle_sin_;  // cos and sin of 2 pi j / S
+  std::vector<float> re_, im_;                    // one frequency of every feature
+  std::vector<int> cols_;                         // resampling: source columns of each output column
+  std::vector<float> weights_;                    // ... and the second one's weight
 };
 
 }  // namespace skytrack::vision
