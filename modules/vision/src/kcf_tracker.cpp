@@ -168,6 +168,7 @@ Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   search_centre_px_ = centre_px_;
   sweep_index_ = 0;
   scale_cycle_ = 0;
+  scale_phase_ = 0;
   lost_frames_ = 0;
   confirm_count_ = 0;
   velocity_px_ = {};
@@ -558,7 +559,9 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
       const bool uncertain = d.peak < params_.uncertain_threshold || hold;
       out.status = uncertain ? TrackStatus::kUncertain : TrackStatus::kTracking;
       const double rate = hold ? 0.0 : params_.interp_factor * (uncertain ? params_.uncertain_learning_factor : 1.0);
-      if (params_.scale_adaptation && !uncertain) {
+      const bool scale_frame = params_.scale_adaptation && ++scale_phase_ >= params_.scale_interval_frames;
+      if (scale_frame) scale_phase_ = 0;
+      if (scale_frame && !uncertain) {
         const double f = scale_filter_.estimate(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_));
         scale_ = std::clamp(scale_ * std::pow(f, params_.scale_damping), min_scale_, max_scale_);
       }
@@ -575,8 +578,9 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
         } else {
           train(frame, centre_px_, scale_, rate);
         }
-        if (params_.scale_adaptation)
-          scale_filter_.update(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_));
+        if (scale_frame)
+          scale_filter_.update(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_),
+                               params_.scale_interval_frames);
       }
       last_box_px_ = box_at(centre_px_, scale_);
       out.box_px = last_box_px_;
@@ -662,6 +666,7 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   // stale (seed 10 of the default scenario: 8 x 22 px, 150-230 px from its last place) is found.
   onboard["search_step_factor"] = 2.0;
   onboard["redetect_motion_interval_frames"] = 2;
+  onboard["scale_interval_frames"] = 2;
   (void)registry.add("kcf-onboard",
                      "kcf for the onboard closed loop (skytrack sim's default): also re-centres the box on the target's "
                      "colours and keeps the occlusion check's reference peak through a re-detection, which stop the "

@@ -143,7 +143,7 @@ void ScaleFilter::transform_scales() {
   }
 }
 
-void ScaleFilter::learn(bool first) {
+void ScaleFilter::learn(bool first, double rate) {
   const int S = spectra_.rows, d = spectra_.cols;
   cv::Mat& num = new_num_;
   cv::Mat& den = new_den_;
@@ -167,8 +167,8 @@ void ScaleFilter::learn(bool first) {
     num.copyTo(num_);
     den.copyTo(den_);
   } else {
-    fft::blend(num, params_.learning_rate, num_);
-    fft::blend(den, params_.learning_rate, den_);
+    fft::blend(num, rate, num_);
+    fft::blend(den, rate, den_);
   }
 }
 
@@ -179,7 +179,7 @@ void ScaleFilter::init(const cv::Mat& image, cv::Point2d centre, cv::Size2d targ
   int h = int(std::lround(std::sqrt(params_.model_area_px / aspect)));
   model_px_ = cv::Size(std::max(w, min_side), std::max(h, min_side));
   sample(image, centre, target);
-  learn(true);
+  learn(true, 1.0);
 }
 
 double ScaleFilter::estimate(const cv::Mat& image, cv::Point2d centre, cv::Size2d target) {
@@ -212,9 +212,9 @@ double ScaleFilter::estimate(const cv::Mat& image, cv::Point2d centre, cv::Size2
   return std::pow(params_.scale_step, best + offset - S / 2);
 }
 
-void ScaleFilter::update(const cv::Mat& image, cv::Point2d centre, cv::Size2d target) {
+void ScaleFilter::update(const cv::Mat& image, cv::Point2d centre, cv::Size2d target, int frames) {
   sample(image, centre, target);
-  learn(false);
+  learn(false, frames <= 1 ? params_.learning_rate : 1.0 - std::pow(1.0 - params_.learning_rate, frames));
 }
 
 }  // namespace skytrack::vision

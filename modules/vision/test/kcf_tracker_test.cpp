@@ -97,11 +97,13 @@ TEST(KcfTracker, SubPixelAccuracyOnTinyUpsampledTarget) {
   EXPECT_LT(max_err, 0.5);
 }
 
-void check_scale(double step) {
+void check_scale(double step, int interval = 1) {
   const cv::Rect box(170, 120, 60, 48);
   const cv::Mat base = scene_with_object({400, 300}, box, 30);
   const cv::Point2d c = centre_of(box);
-  KcfTracker kcf;
+  KcfParams p;
+  p.scale_interval_frames = interval;
+  KcfTracker kcf(p);
   ASSERT_TRUE(kcf.init(base, box).ok());
   double s = 1.0;
   for (int k = 1; k <= 25; ++k) {
@@ -116,6 +118,11 @@ void check_scale(double step) {
 
 TEST(KcfTracker, ScaleEstimateOnGrowingPattern) { check_scale(1.01); }
 TEST(KcfTracker, ScaleEstimateOnShrinkingPattern) { check_scale(1.0 / 1.01); }
+// kcf-onboard's scale filter runs every second frame (25 frames: the last frame, odd, has no estimate).
+TEST(KcfTracker, ScaleEstimateEverySecondFrame) {
+  check_scale(1.01, 2);
+  check_scale(1.0 / 1.01, 2);
+}
 
 TEST(KcfTracker, DetectionSampleTrainingTracksScaleAndPositionAsFreshSamples) {
   // Training on the detection's sample (translated in the Fourier domain) against extracting a fresh
@@ -506,6 +513,7 @@ TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
   EXPECT_EQ(op.redetect_confirm_frames, 3);
   EXPECT_EQ(op.search_step_factor, 2.0);
   EXPECT_EQ(op.redetect_motion_interval_frames, 2);
+  EXPECT_EQ(op.scale_interval_frames, 2);
   auto t = registry.create("kcf", YAML::Load("{loss_threshold: 0.2, uncertain_threshold: 0.3, motion: {diff_threshold: 20}}"));
   ASSERT_TRUE(t.ok()) << t.error().message;
   EXPECT_EQ((*t)->name(), "kcf");

@@ -108,6 +108,11 @@ struct KcfParams {
   double scale_damping = 1.0;        // each frame applies the estimated scale change to this power (1: DSST as is)
   double min_target_side_px = 4.0;   // the scale never shrinks the target's shorter side below this, image px
   ScaleFilterParams scale;           // DSST parameters (section "scale")
+  // The scale filter estimates and learns every scale_interval_frames-th tracked frame (its learning
+  // then stands for that many frames). A walking person's size changes by a fraction of a percent a
+  // frame at 30 fps, and the filter was 0.9 ms of a 2.7 ms tracked frame. 1: every frame (DSST; kcf);
+  // kcf-onboard: 2. skytrack
+  int scale_interval_frames = 1;
   double scale_hint_max_ratio = 1.3; // a scale hint bounds the scale to [hint / this, hint x this]; skytrack
   double scale_hint_weight = 0.1;    // ... and pulls it this share of the way (in log scale) each frame
 
@@ -229,6 +234,7 @@ struct KcfParams {
     v.field("redetect_confirm_frames", redetect_confirm_frames, 1, 1000);
     v.field("redetect_confirm_radius_factor", redetect_confirm_radius_factor, 0.0, 100.0);
     v.field("redetect_motion_interval_frames", redetect_motion_interval_frames, 1, 100);
+    v.field("scale_interval_frames", scale_interval_frames, 1, 100);
     v.section("motion", motion);
   }
 };
@@ -309,6 +315,7 @@ class KcfTracker final : public Tracker {
   cv::Point2d search_centre_px_;  // last known position, moved with the camera while lost
   int sweep_index_ = 0;         // position in the widening search
   int scale_cycle_ = 0;         // position in the re-detection's scale cycle
+  int scale_phase_ = 0;         // tracked frames since the scale filter last ran
   int lost_frames_ = 0;         // frames re-detected since the loss
   int confirm_count_ = 0;       // frames in a row the candidate being confirmed passed (0: none)
   cv::Point2d confirm_centre_px_;  // where it is

@@ -50,8 +50,10 @@ class ScaleFilter {
   void init(const cv::Mat& image, cv::Point2d centre_px, cv::Size2d target_px);
   // Scale change of the target (factor, 1 = unchanged) given its current size estimate.
   [[nodiscard]] double estimate(const cv::Mat& image, cv::Point2d centre_px, cv::Size2d target_px);
-  // Updates the model with the target's new position and size (interpolation with learning_rate).
-  void update(const cv::Mat& image, cv::Point2d centre_px, cv::Size2d target_px);
+  // Updates the model with the target's new position and size (interpolation with learning_rate). An
+  // update that stands for `frames` frames (the filter runs every frames-th frame) interpolates with
+  // 1 - (1 - learning_rate)^frames, so that the model forgets at the same rate per second.
+  void update(const cv::Mat& image, cv::Point2d centre_px, cv::Size2d target_px, int frames = 1);
 
   [[nodiscard]] bool initialised() const { return !num_.empty(); }
   [[nodiscard]] const cv::Mat& last_response() const { return response_; }  // 1 x S, centre index = no change
@@ -59,7 +61,7 @@ class ScaleFilter {
  private:
   void sample(const cv::Mat& image, cv::Point2d centre_px, cv::Size2d target_px);  // fills features_ (S x d) and spectra_
   void transform_scales();  // spectra_ = DFT of features_ along the scale axis
-  void learn(bool first);
+  void learn(bool first, double rate);
 
   ScaleFilterParams params_;
   bool grey_hog_ = true;
