@@ -255,12 +255,14 @@ __attribute__((target("avx2"))) void noise_row_avx2(const NoiseRow& r) {
 
 void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index,
                        cv::Mat& bgr_out, Path path) {
-  CV_Assert(rgba.type() == CV_8UC4);
-  cv::cvtColor(rgba, bgr_, cv::COLOR_RGBA2BGR);
+  CV_Assert(rgba.type() == CV_8UC4 || rgba.type() == CV_8UC3);
+  if (rgba.type() == CV_8UC4) cv::cvtColor(rgba, bgr_, cv::COLOR_RGBA2BGR);
+  const cv::Mat& in = rgba.type() == CV_8UC4 ? bgr_ : rgba;
+  CV_Assert(in.data != bgr_out.data);
   if (noise.read_sigma_dn == 0.0 && noise.shot_gain_dn == 0.0) {
     cv::Mat lut(1, 256, CV_8U);
     for (int i = 0; i < 256; ++i) lut.at<uint8_t>(i) = cv::saturate_cast<uint8_t>(gain * i);
-    cv::LUT(bgr_, lut, bgr_out);
+    cv::LUT(in, lut, bgr_out);
     return;
   }
   const uint64_t h = splitmix64(seed_ ^ splitmix64(frame_index + 0x51ED5EEDull));
@@ -280,7 +282,7 @@ void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams&
   else if (path == Path::kBest && avx2) row = &noise_row_avx2;
 #endif
   for (int y = 0; y < rgba.rows; ++y) {
-    r.in = bgr_.ptr<uint8_t>(y);
+    r.in = in.ptr<uint8_t>(y);
     r.z = plane.ptr<int8_t>(y + oy) + 3 * ox;
     r.out = bgr_out.ptr<uint8_t>(y);
     row(r);
@@ -288,12 +290,14 @@ void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams&
 }
 
 double mean_level(const cv::Mat& rgba) {
+  CV_Assert(rgba.type() == CV_8UC4 || rgba.type() == CV_8UC3);
+  const int cn = rgba.channels();
   double sum = 0.0;
   int n = 0;
   for (int y = 2; y < rgba.rows; y += 8) {
     const uint8_t* p = rgba.ptr<uint8_t>(y);
     for (int x = 2; x < rgba.cols; x += 8) {
-      sum += (p[4 * x] + p[4 * x + 1] + p[4 * x + 2]) / 3.0;
+      sum += (p[cn * x] + p[cn * x + 1] + p[cn * x + 2]) / 3.0;
       ++n;
     }
   }

@@ -277,6 +277,7 @@ Status Simulator::render_frame(int64_t t_ns, const Pose3& T_world_cam, const Tar
   const MotionBlurParams& mb = sc.camera.motion_blur;
   const int64_t exposure_ns = static_cast<int64_t>(std::llround(mb.exposure_time_ms * 1e6));
   cv::Mat& rgba = scratch_rgba_;
+  cv::Mat& bgr = scratch_bgr_;
   double raster_s = 0.0;
   if (mb.mode == MotionBlurMode::kSupersample && mb.samples > 1 && exposure_ns > 0) {
     cv::Mat acc = cv::Mat::zeros(renderer_->height(), renderer_->width(), CV_32FC4);
@@ -292,10 +293,13 @@ Status Simulator::render_frame(int64_t t_ns, const Pose3& T_world_cam, const Tar
       cv::accumulate(rgba, acc);
     }
     acc.convertTo(rgba, CV_8UC4, 1.0 / mb.samples);
+    cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
   } else {
     const Stopwatch sr;
     if (auto st = render_raw(T_world_cam, target, t, roi, rgba, &cov); !st) return st;
     raster_s = sr.elapsed_s();
+    // The effects run on BGR, the camera's format: alpha would be a quarter of the blur's work.
+    cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
     if (mb.mode == MotionBlurMode::kKernel && exposure_ns > 0) {
       // Image motion of the ground point at the image centre over the exposure.
       const Pose3 T_start = camera_pose_at(t_ns - exposure_ns);
@@ -309,23 +313,23 @@ Status Simulator::render_frame(int64_t t_ns, const Pose3& T_world_cam, const Tar
         const Vec2 disp = Vec2(k.cx_px, k.cy_px) - start;
         const cv::Mat kernel = motion_blur_kernel(disp);
         if (kernel.total() > 1) {
-          blur_.apply(rgba, kernel, scratch_blur_);
-          std::swap(rgba, scratch_blur_);
+          blur_.apply(bgr, kernel, scratch_blur_);
+          std::swap(bgr, scratch_blur_);
         }
       }
     }
   }
   if (distorted_) {
-    cv::remap(rgba, scratch_blur_, remap1_, remap2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    std::swap(rgba, scratch_blur_);
+    cv::remap(bgr, scratch_blur_, remap1_, remap2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    std::swap(bgr, scratch_blur_);
   }
   const double gain = exposure_gain_;
-  noise_->apply(rgba, gain, sc.camera.noise, static_cast<uint64_t>(frame.index), frame.image_bgr);
+  noise_->apply(bgr, gain, sc.camera.noise, static_cast<uint64_t>(frame.index), frame.image_bgr);
   frame.exposure_gain = gain;
   // Auto exposure: the gain follows target / raw mean with a first-order lag.
   const ExposureParams& ex = sc.camera.exposure;
   if (ex.mode == ExposureMode::kAuto) {
-    const double raw = std::max(1.0, mean_level(rgba));
+    const double raw = std::max(1.0, mean_level(bgr));
     const double want = std::clamp(ex.target_mean_dn / raw, ex.gain_min, ex.gain_max);
     const double a = ex.time_constant_s > 0 ? 1.0 - std::exp(-1.0 / (sc.rates.video_hz * ex.time_constant_s)) : 1.0;
     exposure_gain_ += a * (want - exposure_gain_);

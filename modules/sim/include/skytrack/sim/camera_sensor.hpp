@@ -121,7 +121,7 @@ class MotionBlurFilter {
 // reads a window of one plane chosen by a hash of (seed, frame index), so frames are reproducible one by
 // one and their noise is independent up to the 1/4356 chance that two frames pick the same window.
 // One fused pass after the colour conversion (about 0.1 ms at 640x360 with AVX-512, 0.35 ms with AVX2;
-// the same bytes with any instruction set). RGBA in, BGR out.
+// the same bytes with any instruction set). RGBA or BGR in, BGR out.
 class ImageNoise {
  public:
   ImageNoise(int width_px, int height_px, uint64_t seed);
@@ -139,7 +139,7 @@ class ImageNoise {
   cv::Mat bgr_;
 };
 
-// Mean level of an RGBA image on a sparse grid (for auto exposure).
+// Mean level of an RGBA or BGR image on a sparse grid (for auto exposure).
 double mean_level(const cv::Mat& rgba);
 
 }  // namespace skytrack::sim

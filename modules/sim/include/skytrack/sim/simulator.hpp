@@ -143,7 +143,7 @@ class Simulator {
   std::deque<PoseSample> pose_history_;
   SimStats stats_;
   MotionBlurFilter blur_;
-  cv::Mat scratch_rgba_, scratch_blur_;
+  cv::Mat scratch_rgba_, scratch_bgr_, scratch_blur_;
 };
 
 }  // namespace skytrack::sim
