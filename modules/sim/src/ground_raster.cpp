@@ -145,6 +145,7 @@ struct RowJob {
   int32_t* idx;
   int32_t* fxy;
   int32_t* didx;
+  const uint32_t* row;  // the row's RGBA pixels: groups of eight that objects cover wholly are skipped
 };
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
@@ -171,7 +172,15 @@ SKYTRACK_GROUND_CLONES void coordinate_row(const RowJob& j) {
   const float dscale = j.dscale, doff = j.doff, drho = j.drho;
   const int dw0 = j.dw0, dh0 = j.dh0, dstride = j.dstride, dmax_level = j.dmax_level;
   const int W = j.width;
+  const uint32_t* __restrict row = j.row;
   for (int u0 = 0; u0 < W; u0 += kLanes) {
+    // Eight pixels that objects cover (alpha 255) show no ground: the shading skips them whatever their
+    // index, so their coordinates are not needed (a partial last group is always computed).
+    if (u0 + kLanes <= W) {
+      uint32_t all = 0xFF000000u;
+      for (int k = 0; k < kLanes; ++k) all &= row[u0 + k];
+      if ((all >> 24) != 0) continue;
+    }
     const f8 fu = kLane + static_cast<float>(u0);
     const f8 w = g2 + fu * h20;
     const f8 zn = zr + fu * zs;
@@ -399,8 +408,9 @@ void GroundRaster::draw(const Eigen::Matrix4d& M, float light, cv::Mat& rgba, Sh
     j.g1 = static_cast<float>(Hi(1, 1) * vv + Hi(1, 2));
     j.g2 = static_cast<float>(Hi(2, 1) * vv + Hi(2, 2));
     j.zr = static_cast<float>(z_row(1) * vv + z_row(2));
-    coordinate_row(j);
     s.row = reinterpret_cast<uint32_t*>(rgba.ptr(v));
+    j.row = s.row;
+    coordinate_row(j);
     shade(s);
   }
 }
