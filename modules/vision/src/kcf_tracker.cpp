@@ -667,6 +667,10 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   onboard["search_step_factor"] = 2.0;
   onboard["redetect_motion_interval_frames"] = 2;
   onboard["scale_interval_frames"] = 2;
+  // The motion detector's global motion from 200 corners in 15 px windows (not 400 in 21): a hovering
+  // camera's frame-to-frame motion is a few pixels, and Lucas-Kanade was 9.6 of the detector's 17 ms.
+  onboard["motion"]["max_features"] = 200;
+  onboard["motion"]["lk_window_px"] = 15;
   (void)registry.add("kcf-onboard",
                      "kcf for the onboard closed loop (skytrack sim's default): also re-centres the box on the target's "
                      "colours and keeps the occlusion check's reference peak through a re-detection, which stop the "

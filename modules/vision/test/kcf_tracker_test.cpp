@@ -514,6 +514,8 @@ TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
   EXPECT_EQ(op.search_step_factor, 2.0);
   EXPECT_EQ(op.redetect_motion_interval_frames, 2);
   EXPECT_EQ(op.scale_interval_frames, 2);
+  EXPECT_EQ(op.motion.max_features, 200);
+  EXPECT_EQ(op.motion.lk_window_px, 15);
   auto t = registry.create("kcf", YAML::Load("{loss_threshold: 0.2, uncertain_threshold: 0.3, motion: {diff_threshold: 20}}"));
   ASSERT_TRUE(t.ok()) << t.error().message;
   EXPECT_EQ((*t)->name(), "kcf");
