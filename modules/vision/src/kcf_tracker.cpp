@@ -208,13 +208,43 @@ void KcfTracker::colour_features(const cv::Mat& patch) {
       bgr = &colour_tmp_;
     }
     cv::cvtColor(*bgr, lab_, cv::COLOR_BGR2Lab);
-    lab_.convertTo(labf_, CV_32F, 1.0 / 255.0);
-    cv::resize(labf_, lab_cells_, cells_, 0, 0, cv::INTER_AREA);  // exact cell means: template = cells x cell
-    cv::split(lab_cells_, colour_planes_);
-    const double mean_l = cv::mean(colour_planes_[0])[0];
-    colour_planes_[0].convertTo(colour_planes_[0], CV_32F, w, -w * mean_l);
-    colour_planes_[1].convertTo(colour_planes_[1], CV_32F, w, -w * 128.0 / 255.0);
-    colour_planes_[2].convertTo(colour_planes_[2], CV_32F, w, -w * 128.0 / 255.0);
+    // Cell means of the 8-bit Lab values, summed as integers (the template is a whole number of cells).
+    const int cs = params_.cell_size_px;
+    colour_planes_.resize(3);
+    for (cv::Mat& m : colour_planes_) m.create(cells_, CV_32F);
+    const float inv = 1.0f / (255.0f * float(cs * cs));
+    double sum_l = 0.0;
+    for (int cy = 0; cy < cells_.height; ++cy) {
+      float* pl = colour_planes_[0].ptr<float>(cy);
+      float* pa = colour_planes_[1].ptr<float>(cy);
+      float* pb = colour_planes_[2].ptr<float>(cy);
+      for (int cx = 0; cx < cells_.width; ++cx) {
+        int l = 0, a = 0, b = 0;
+        for (int dy = 0; dy < cs; ++dy) {
+          const uchar* p = lab_.ptr<uchar>(cy * cs + dy) + 3 * cx * cs;
+          for (int dx = 0; dx < cs; ++dx, p += 3) {
+            l += p[0];
+            a += p[1];
+            b += p[2];
+          }
+        }
+        pl[cx] = float(l) * inv;
+        pa[cx] = float(a) * inv;
+        pb[cx] = float(b) * inv;
+        sum_l += pl[cx];
+      }
+    }
+    const float mean_l = float(sum_l / double(cells_.area())), fw = float(w), mid = 128.0f / 255.0f;
+    for (int cy = 0; cy < cells_.height; ++cy) {
+      float* pl = colour_planes_[0].ptr<float>(cy);
+      float* pa = colour_planes_[1].ptr<float>(cy);
+      float* pb = colour_planes_[2].ptr<float>(cy);
+      for (int cx = 0; cx < cells_.width; ++cx) {
+        pl[cx] = fw * (pl[cx] - mean_l);
+        pa[cx] = fw * (pa[cx] - mid);
+        pb[cx] = fw * (pb[cx] - mid);
+      }
+    }
   } else {
     const cv::Mat* grey = &patch;
     if (patch.channels() == 3) {

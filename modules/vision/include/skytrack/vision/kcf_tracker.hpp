@@ -340,7 +340,7 @@ class KcfTracker final : public Tracker {
   double model_xx_ = 0.0;  // sum of squares of the model features
   // Buffers reused every frame.
   std::vector<cv::Mat> colour_planes_;
-  cv::Mat colour_tmp_, lab_, labf_, lab_cells_;
+  cv::Mat colour_tmp_, lab_, labf_;
   cv::Mat best_zf_;     // spectra of the best detection of this frame (train_on_detection_sample)
   cv::Mat patch_, grey_patch_, hog_, windowed_, zf_, xf_, kf_, xyf_, xy_, k_, alphaf_, response_, best_response_, product_;
 };
