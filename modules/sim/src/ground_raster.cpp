@@ -282,9 +282,7 @@ __attribute__((target("avx2"))) void shade_row_avx2(const ShadeJob& j) {
   const __m256i light = _mm256_set1_epi16(static_cast<int16_t>(j.light_q9));
   const __m256i alpha = _mm256_set1_epi32(static_cast<int>(0xFF000000u));
   const int* t00p = reinterpret_cast<const int*>(j.tex);
-  const int* t01p = t00p + 1;
   const int* t10p = t00p + j.stride;
-  const int* t11p = t10p + 1;
   const int* dp = reinterpret_cast<const int*>(j.dtex);
 // (Macros, not lambdas: a lambda would not inherit the AVX2 target.)
 #define SKYTRACK_LERP16(a, b, g, f) _mm256_srli_epi16(_mm256_add_epi16(_mm256_mullo_epi16(a, g), _mm256_mullo_epi16(b, f)), 7)
@@ -298,18 +296,28 @@ __attribute__((target("avx2"))) void shade_row_avx2(const ShadeJob& j) {
     const __m256i px = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.row + u));
     const __m256i m = _mm256_and_si256(_mm256_cmpgt_epi32(id, none), _mm256_cmpeq_epi32(_mm256_srli_epi32(px, 24), zero));
     if (_mm256_testz_si256(m, m)) continue;
-    const __m256i t00 = _mm256_mask_i32gather_epi32(zero, t00p, id, m, 4);
-    const __m256i t01 = _mm256_mask_i32gather_epi32(zero, t01p, id, m, 4);
-    const __m256i t10 = _mm256_mask_i32gather_epi32(zero, t10p, id, m, 4);
-    const __m256i t11 = _mm256_mask_i32gather_epi32(zero, t11p, id, m, 4);
-    const __m256i f = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.fxy + u));
+    // The two texels of a row of the 2x2 footprint are neighbours: one 64-bit gather element fetches both
+    // (half the elements of four 32-bit gathers). Splitting the pairs leaves the pixels in the order
+    // 0 1 4 5 2 3 6 7, so everything per pixel below is taken in that order and put back at the end.
+    const __m128i id_lo = _mm256_castsi256_si128(id), id_hi = _mm256_extracti128_si256(id, 1);
+    const __m256i m_lo = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(m)), m_hi = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(m, 1));
+    const __m256i top_lo = _mm256_mask_i32gather_epi64(zero, reinterpret_cast<const long long*>(t00p), id_lo, m_lo, 4);
+    const __m256i top_hi = _mm256_mask_i32gather_epi64(zero, reinterpret_cast<const long long*>(t00p), id_hi, m_hi, 4);
+    const __m256i bot_lo = _mm256_mask_i32gather_epi64(zero, reinterpret_cast<const long long*>(t10p), id_lo, m_lo, 4);
+    const __m256i bot_hi = _mm256_mask_i32gather_epi64(zero, reinterpret_cast<const long long*>(t10p), id_hi, m_hi, 4);
+    const __m256i t00 = _mm256_castps_si256(_mm256_shuffle_ps(_mm256_castsi256_ps(top_lo), _mm256_castsi256_ps(top_hi), 0x88));
+    const __m256i t01 = _mm256_castps_si256(_mm256_shuffle_ps(_mm256_castsi256_ps(top_lo), _mm256_castsi256_ps(top_hi), 0xDD));
+    const __m256i t10 = _mm256_castps_si256(_mm256_shuffle_ps(_mm256_castsi256_ps(bot_lo), _mm256_castsi256_ps(bot_hi), 0x88));
+    const __m256i t11 = _mm256_castps_si256(_mm256_shuffle_ps(_mm256_castsi256_ps(bot_lo), _mm256_castsi256_ps(bot_hi), 0xDD));
+    const __m256i mp = _mm256_permute4x64_epi64(m, 0xD8);  // 64-bit quarters 0 2 1 3: pixels 0 1 4 5 2 3 6 7
+    const __m256i f = _mm256_permute4x64_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.fxy + u)), 0xD8);
     const __m256i fx = _mm256_and_si256(f, _mm256_set1_epi32(0x7F)), fy = _mm256_srli_epi32(f, 16);
     const __m256i fx2 = _mm256_or_si256(fx, _mm256_slli_epi32(fx, 16)), fy2 = _mm256_or_si256(fy, _mm256_slli_epi32(fy, 16));
     const __m256i gx2 = _mm256_sub_epi16(c128, fx2), gy2 = _mm256_sub_epi16(c128, fy2);
     __m256i rb = SKYTRACK_FIELD_LERP(0), ga = SKYTRACK_FIELD_LERP(8);
     if (dp != nullptr) {
-      const __m256i did = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.didx + u));
-      const __m256i d = _mm256_mask_i32gather_epi32(zero, dp, did, m, 4);
+      const __m256i did = _mm256_permute4x64_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.didx + u)), 0xD8);
+      const __m256i d = _mm256_mask_i32gather_epi32(zero, dp, did, mp, 4);
       rb = _mm256_mullo_epi16(rb, _mm256_and_si256(d, fields));
       ga = _mm256_mullo_epi16(ga, _mm256_and_si256(_mm256_srli_epi32(d, 8), fields));
     } else {
@@ -318,7 +326,7 @@ __attribute__((target("avx2"))) void shade_row_avx2(const ShadeJob& j) {
     }
     rb = _mm256_min_epu16(_mm256_mulhi_epu16(rb, light), c255);
     ga = _mm256_min_epu16(_mm256_mulhi_epu16(ga, light), c255);
-    const __m256i out = _mm256_or_si256(_mm256_or_si256(rb, _mm256_slli_epi32(ga, 8)), alpha);
+    const __m256i out = _mm256_permute4x64_epi64(_mm256_or_si256(_mm256_or_si256(rb, _mm256_slli_epi32(ga, 8)), alpha), 0xD8);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(j.row + u), _mm256_blendv_epi8(px, out, m));
   }
   for (; u < j.width; ++u) shade_pixel<true>(j, u);
