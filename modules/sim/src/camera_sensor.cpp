@@ -129,13 +129,29 @@ void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& 
 }
 
 ImageNoise::ImageNoise(int width_px, int height_px, uint64_t seed) : seed_(seed) {
+  // z = round(16 x), x standard normal, by inverse transform sampling of 16-bit uniforms: value k of
+  // z covers the uniforms in [Phi((k - 0.5) / 16), Phi((k + 0.5) / 16)). Exact up to the 2^-16
+  // resolution (|x| <= 4.2), four values per 64-bit draw: 3 million values in a few milliseconds
+  // instead of 150 ms of std::normal_distribution, and the same on every standard library.
+  std::array<int8_t, 65536> table{};
+  {
+    int k = -127;
+    for (int i = 0; i < 65536; ++i) {
+      const double u = (i + 0.5) / 65536.0;
+      while (k < 127 && u >= 0.5 * std::erfc(-((k + 0.5) / kZScale) / std::sqrt(2.0))) ++k;
+      table[static_cast<std::size_t>(i)] = static_cast<int8_t>(k);
+    }
+  }
   Rng rng(seed, "camera_noise");
+  auto& engine = rng.engine();
   for (int p = 0; p < kPlanes; ++p) {
     cv::Mat plane(height_px + kSlack, width_px + kSlack, CV_8SC3);
-    for (int y = 0; y < plane.rows; ++y) {
-      int8_t* row = plane.ptr<int8_t>(y);
-      for (int x = 0; x < plane.cols * 3; ++x)
-        row[x] = static_cast<int8_t>(std::clamp(std::lround(rng.normal() * kZScale), -127l, 127l));
+    CV_Assert(plane.isContinuous());
+    auto* z = plane.ptr<int8_t>();
+    const std::size_t n = plane.total() * 3;
+    for (std::size_t i = 0; i < n; i += 4) {
+      uint64_t bits = engine();
+      for (std::size_t k = i; k < std::min(n, i + 4); ++k, bits >>= 16) z[k] = table[static_cast<std::size_t>(bits & 0xFFFF)];
     }
     planes_.push_back(plane);
   }

@@ -116,8 +116,9 @@ class MotionBlurFilter {
 };
 
 // Exposure and sensor noise: out = saturate(round(e + sigma(e) * z)), e = saturate(round(gain * in)), with
-// sigma^2 = read^2 + shot_gain * e (the exposed signal) and z standard normal (quantised to 1/16, clipped
-// at +-7.9). z comes from a bank of 4 noise planes drawn once from Rng(seed, "camera_noise"); each frame
+// sigma^2 = read^2 + shot_gain * e (the exposed signal) and z standard normal (quantised to 1/16, by
+// inverse transform sampling of 16-bit uniforms, so |z| <= 4.2). z comes from a bank of 4 noise planes
+// drawn once from Rng(seed, "camera_noise"); each frame
 // reads a window of one plane chosen by a hash of (seed, frame index), so frames are reproducible one by
 // one and their noise is independent up to the 1/4356 chance that two frames pick the same window.
 // One fused pass after the colour conversion (about 0.1 ms at 640x360 with AVX-512, 0.35 ms with AVX2;
