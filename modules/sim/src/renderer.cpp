@@ -193,7 +193,10 @@ cv::Rect chunk_rect(const Eigen::Matrix4d& clip_from_object, const Eigen::Aligne
   return {static_cast<int>(lx), static_cast<int>(ly), static_cast<int>(hx - lx), static_cast<int>(hy - ly)};
 }
 
-// Adds r to a set of disjoint rectangles, merging it with every one it overlaps or touches.
+// Adds r to a set of rectangles, merging it with one it overlaps or touches when their bounding
+// rectangle covers little more than the two (each is cleared and read back: the bounding rectangle of
+// two trees far apart would be mostly sky). Rectangles may overlap; clearing or reading a pixel twice
+// is harmless.
 void add_rect(std::vector<cv::Rect>& rects, cv::Rect r) {
   if (r.empty()) return;
   bool merged = true;
@@ -202,6 +205,8 @@ void add_rect(std::vector<cv::Rect>& rects, cv::Rect r) {
     for (std::size_t i = 0; i < rects.size(); ++i) {
       const cv::Rect& q = rects[i];
       if (r.x > q.x + q.width || q.x > r.x + r.width || r.y > q.y + q.height || q.y > r.y + r.height) continue;
+      const double both = static_cast<double>(r.area()) + q.area() - (r & q).area();
+      if (static_cast<double>((r | q).area()) > 1.25 * both) continue;
       r |= q;
       rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(i));
       merged = true;

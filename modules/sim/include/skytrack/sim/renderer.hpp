@@ -10,9 +10,9 @@
 //
 // Pixels: the projection maps pixel u's centre to window x = u + 0.5 and v to window y = v + 0.5, so the
 // framebuffer's first row read back is the image's top row (no flip) and a point lands exactly where
-// PinholeCamera::project puts it. Two colour attachments: the image (RGBA8) and a coverage buffer (RG8):
-// R = target visible, G = target present if nothing occluded it. Targets are drawn first writing both,
-// then the rest of the scene writes only R, so an occluder in front clears R and keeps G.
+// PinholeCamera::project puts it. Two colour attachments: the image (RGBA8) and a coverage buffer (R8):
+// targets are drawn first writing 1, then the rest of the scene writes 0.5 through a MIN blend, so 1 is
+// a visible target pixel, 0.5 a target pixel that an occluder in front hides, 0 no target.
 //
 // Ground: OpenGL draws only the objects (alpha 1) over the sky (alpha 0); the textured ground plane is
 // then filled in on the CPU wherever alpha is 0 and the ray meets it (src/ground_raster.hpp: the same
