@@ -52,6 +52,8 @@ Status MotionDetector::validate(const MotionDetectorParams& p) {
 
 void MotionDetector::reset() {
   prev_.release();
+  pending_.release();
+  pending_valid_ = false;
   prev_full_size_ = {};
   prev_pyramid_in_cur_ = false;
 }
@@ -77,8 +79,14 @@ Status MotionDetector::to_working(const cv::Mat& frame, cv::Mat& grey_out) {
 }
 
 Status MotionDetector::remember(const cv::Mat& frame) {
+  if (frame.empty()) return make_error(ErrorCode::kInvalidArgument, "motion detector: empty frame");
+  if (frame.depth() != CV_8U || (frame.channels() != 1 && frame.channels() != 3))
+    return make_error(ErrorCode::kInvalidArgument, "motion detector: frame must be 8-bit grey or BGR, got " + cv::typeToString(frame.type()));
+  // Kept as it is (a copy: the caller may reuse its buffer) and converted only if detect() needs it:
+  // while a tracker tracks, that is never (a copy costs a third of the grey conversion).
   prev_pyramid_in_cur_ = false;
-  if (auto s = to_working(frame, prev_); !s) return s;
+  frame.copyTo(pending_);
+  pending_valid_ = true;
   prev_full_size_ = frame.size();
   return {};
 }
@@ -193,6 +201,10 @@ void MotionDetector::estimate_motion(const cv::Mat& prev, const cv::Mat& cur, Mo
 
 Result<MotionDetection> MotionDetector::detect(const cv::Mat& frame) {
   MotionDetection out;
+  if (pending_valid_) {
+    pending_valid_ = false;
+    if (auto s = to_working(pending_, prev_); !s) return s.error();
+  }
   if (auto s = to_working(frame, cur_); !s) return s.error();
   if (prev_.empty() || prev_full_size_ != frame.size()) {
     std::swap(prev_, cur_);

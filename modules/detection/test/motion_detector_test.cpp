@@ -137,6 +137,26 @@ TEST(MotionDetector, ConsecutiveDetectionsGiveWhatAFreshDetectorGives) {
   }
 }
 
+TEST(MotionDetector, RememberKeepsItsOwnCopyOfTheFrame) {
+  // remember() converts lazily; a caller that reuses its frame buffer must not change what it remembered.
+  Scene scene;
+  const cv::Point a(300, 200), b(311, 206);
+  const cv::Mat f0 = scene.frame(0, 0, 0, a), f1 = scene.frame(0, 7.0, -4.0, b);
+  MotionDetector reused, reference;
+  cv::Mat buffer = f0.clone();
+  ASSERT_TRUE(reused.remember(buffer).ok());
+  EXPECT_TRUE(reused.has_previous());
+  f1.copyTo(buffer);  // the caller's next frame, in the same buffer
+  ASSERT_TRUE(reference.remember(f0).ok());
+  auto got = reused.detect(buffer), want = reference.detect(f1);
+  ASSERT_TRUE(got.ok() && want.ok());
+  ASSERT_FALSE(want->blobs.empty());
+  ASSERT_EQ(got->blobs.size(), want->blobs.size());
+  EXPECT_EQ(got->blobs.front().centroid_px, want->blobs.front().centroid_px);
+  EXPECT_FALSE(reused.remember(cv::Mat()).ok());
+  EXPECT_FALSE(reused.remember(cv::Mat(10, 10, CV_16U)).ok());
+}
+
 TEST(MotionDetector, WithoutCompensationTheBackgroundMoves) {
   // The reason for compensating: the same frames differenced directly light up the whole background.
   Scene scene;

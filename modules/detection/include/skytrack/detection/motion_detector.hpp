@@ -121,13 +121,14 @@ class MotionDetector {
   // predecessor: no blobs. Errors: empty frame or a type other than 8-bit grey / BGR.
   Result<MotionDetection> detect(const cv::Mat& frame);
 
-  // Only remembers the frame as the predecessor of the next one (cheap: grey + downscale).
+  // Only remembers the frame as the predecessor of the next one (cheap: a copy, converted to grey and
+  // downscaled only when detect() needs it).
   Status remember(const cv::Mat& frame);
 
   // Forgets the previous frame.
   void reset();
 
-  [[nodiscard]] bool has_previous() const { return !prev_.empty(); }
+  [[nodiscard]] bool has_previous() const { return pending_valid_ || !prev_.empty(); }
   [[nodiscard]] const MotionDetectorParams& params() const { return params_; }
 
  private:
@@ -136,6 +137,8 @@ class MotionDetector {
 
   MotionDetectorParams params_;
   cv::Mat prev_;            // previous working frame (grey, downscaled)
+  cv::Mat pending_;         // the frame remember() was given, not yet converted to prev_
+  bool pending_valid_ = false;
   cv::Size prev_full_size_;
   double scale_ = 1.0;      // working pixels per full-resolution pixel
   // Buffers reused across frames.
