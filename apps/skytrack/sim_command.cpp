@@ -462,6 +462,7 @@ int run_sim(const SimOptions& o) {
     }
     tracker_params = *node;
   }
+  tracker_params = closed_loop::adapt_tracker_params(o.tracker, tracker_params, *sc);
   std::error_code ec;
   fs::create_directories(o.output, ec);
   if (ec) {

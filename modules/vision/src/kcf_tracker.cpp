@@ -695,8 +695,6 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   // and the same windows reach twice as far. A small target that walked on while the estimate went
   // stale (seed 10 of the default scenario: 8 x 22 px, 150-230 px from its last place) is found.
   onboard["search_step_factor"] = 2.0;
-  onboard["redetect_motion_interval_frames"] = 2;
-  onboard["scale_interval_frames"] = 2;
   // The motion detector's global motion from 200 corners in 15 px windows (not 400 in 21): a hovering
   // camera's frame-to-frame motion is a few pixels, and Lucas-Kanade was 9.6 of the detector's 17 ms.
   onboard["motion"]["max_features"] = 200;

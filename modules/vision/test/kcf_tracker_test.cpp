@@ -512,8 +512,8 @@ TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
   EXPECT_TRUE(op.keep_reference_peak);
   EXPECT_EQ(op.redetect_confirm_frames, 3);
   EXPECT_EQ(op.search_step_factor, 2.0);
-  EXPECT_EQ(op.redetect_motion_interval_frames, 2);
-  EXPECT_EQ(op.scale_interval_frames, 2);
+  EXPECT_EQ(op.redetect_motion_interval_frames, 1);  // 2 in the 30 Hz closed loop (closed_loop::adapt_tracker_params)
+  EXPECT_EQ(op.scale_interval_frames, 1);
   EXPECT_EQ(op.motion.max_features, 200);
   EXPECT_EQ(op.motion.lk_window_px, 15);
   auto t = registry.create("kcf", YAML::Load("{loss_threshold: 0.2, uncertain_threshold: 0.3, motion: {diff_threshold: 20}}"));

@@ -131,6 +131,16 @@ pipeline::PipelineParams adapt_pipeline_params(pipeline::PipelineParams p, const
   return p;
 }
 
+YAML::Node adapt_tracker_params(const std::string& tracker, const YAML::Node& params, const sim::Scenario& sc) {
+  // (A parameter node that is not a map is the registry's to reject.)
+  if (tracker != "kcf-onboard" || (params && !params.IsNull() && !params.IsMap())) return params;
+  YAML::Node out = params && params.IsMap() ? YAML::Clone(params) : YAML::Node(YAML::NodeType::Map);
+  const int interval = std::max(1, static_cast<int>(std::floor(sc.rates.video_hz / 15.0 + 1e-9)));
+  for (const char* key : {"scale_interval_frames", "redetect_motion_interval_frames"})
+    if (!out[key]) out[key] = interval;
+  return out;
+}
+
 Result<RunResult> run_closed_loop(const sim::Scenario& scenario, uint64_t seed, const ClosedLoopParams& params,
                                   std::unique_ptr<vision::Tracker> tracker, const RunHooks& hooks) {
   const Stopwatch wall;

@@ -10,10 +10,10 @@
 namespace skytrack::closed_loop {
 namespace {
 
-std::unique_ptr<vision::Tracker> make_kcf() {
+std::unique_ptr<vision::Tracker> make_kcf(const sim::Scenario& sc = sim::Scenario{}) {
   vision::TrackerRegistry registry;
   vision::register_kcf_trackers(registry);
-  auto t = registry.create("kcf-onboard");  // skytrack sim's default
+  auto t = registry.create("kcf-onboard", adapt_tracker_params("kcf-onboard", YAML::Node(), sc));  // skytrack sim's default
   EXPECT_TRUE(t.ok()) << t.error().describe();
   return t.ok() ? std::move(*t) : nullptr;
 }
@@ -53,6 +53,30 @@ sim::Scenario lateral_passage() {
   pass.speed_m_s = 1.3;
   sc.target.random_waypoints.passes = {pass};
   return sc;
+}
+
+TEST(ClosedLoop, TrackerParametersFollowTheVideoRate) {
+  sim::Scenario sc;
+  sc.rates.video_hz = 30.0;
+  YAML::Node p = adapt_tracker_params("kcf-onboard", YAML::Node(), sc);
+  EXPECT_EQ(p["scale_interval_frames"].as<int>(), 2);
+  EXPECT_EQ(p["redetect_motion_interval_frames"].as<int>(), 2);
+  sc.rates.video_hz = 10.0;
+  p = adapt_tracker_params("kcf-onboard", YAML::Node(), sc);
+  EXPECT_EQ(p["scale_interval_frames"].as<int>(), 1);
+  // The caller's keys stay; other trackers are left alone.
+  sc.rates.video_hz = 30.0;
+  p = adapt_tracker_params("kcf-onboard", YAML::Load("{scale_interval_frames: 1, loss_threshold: 0.2}"), sc);
+  EXPECT_EQ(p["scale_interval_frames"].as<int>(), 1);
+  EXPECT_EQ(p["redetect_motion_interval_frames"].as<int>(), 2);
+  EXPECT_EQ(p["loss_threshold"].as<double>(), 0.2);
+  EXPECT_FALSE(adapt_tracker_params("kcf", YAML::Node(), sc)["scale_interval_frames"]);
+  // And the registry takes them.
+  vision::TrackerRegistry registry;
+  vision::register_kcf_trackers(registry);
+  auto t = registry.create("kcf-onboard", adapt_tracker_params("kcf-onboard", YAML::Node(), sc));
+  ASSERT_TRUE(t.ok()) << t.error().describe();
+  EXPECT_EQ(dynamic_cast<vision::KcfTracker*>(t->get())->params().scale_interval_frames, 2);
 }
 
 TEST(ClosedLoop, ShortDefaultScenarioKeepsTheTargetInView) {

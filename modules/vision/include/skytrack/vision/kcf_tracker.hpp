@@ -110,8 +110,9 @@ struct KcfParams {
   ScaleFilterParams scale;           // DSST parameters (section "scale")
   // The scale filter estimates and learns every scale_interval_frames-th tracked frame (its learning
   // then stands for that many frames). A walking person's size changes by a fraction of a percent a
-  // frame at 30 fps, and the filter was 0.9 ms of a 2.7 ms tracked frame. 1: every frame (DSST; kcf);
-  // kcf-onboard: 2. skytrack
+  // frame at 30 fps, and the filter was 0.9 ms of a 2.7 ms tracked frame. 1: every frame (DSST; the
+  // default of every variant); `skytrack sim` at 30 Hz gives kcf-onboard 2 (closed_loop::
+  // adapt_tracker_params): at 10 fps (uav123_10fps) every frame counts. skytrack
   int scale_interval_frames = 1;
   double scale_hint_max_ratio = 1.3; // a scale hint bounds the scale to [hint / this, hint x this]; skytrack
   double scale_hint_weight = 0.1;    // ... and pulls it this share of the way (in log scale) each frame
@@ -168,8 +169,9 @@ struct KcfParams {
   // While lost, the moving-object detector runs on every redetect_motion_interval_frames-th frame only,
   // differencing against the frame it last saw (so the camera motion it reports spans the skipped
   // frames); the candidates are scored every frame. It is most of the cost of a lost frame (17 ms of
-  // 21 ms at 640x360). 1: every frame (seed 000; kcf); kcf-onboard: 2, at 30 fps a target's motion over
-  // two frames also stands out better from the noise. skytrack
+  // 21 ms at 640x360). 1: every frame (seed 000; the default of every variant); `skytrack sim` at 30 Hz
+  // gives kcf-onboard 2 (closed_loop::adapt_tracker_params), where a target's motion over two frames
+  // also stands out better from the noise; at 10 fps it cost person9 and wakeboard3 0.26 AUC each. skytrack
   int redetect_motion_interval_frames = 1;
   detection::MotionDetectorParams motion;  // the moving-object detector (section "motion")
 

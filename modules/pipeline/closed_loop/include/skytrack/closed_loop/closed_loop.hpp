@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
 #include "skytrack/closed_loop/metrics.hpp"
 #include "skytrack/core/result.hpp"
 #include "skytrack/pipeline/nav_filter.hpp"
@@ -71,6 +73,13 @@ class TruthTracker final : public vision::Tracker {
 
 // The pipeline parameters for a scenario's hardware (what adapt_to_scenario applies).
 pipeline::PipelineParams adapt_pipeline_params(pipeline::PipelineParams params, const sim::Scenario& scenario);
+
+// Tracker parameters for a scenario's video rate, over the caller's (keys the caller set are kept):
+// kcf-onboard at 25 Hz or more runs its scale filter and, while lost, its moving-object detector at
+// about 15 Hz (scale_interval_frames and redetect_motion_interval_frames = floor(video_hz / 15)), the
+// larger part of its cost. On the 10 fps benchmark sequences every frame counts, so the tracker's own
+// defaults stay 1. Other trackers' parameters are returned as they are.
+YAML::Node adapt_tracker_params(const std::string& tracker, const YAML::Node& params, const sim::Scenario& scenario);
 
 struct RunResult {
   uint64_t seed = 0;
