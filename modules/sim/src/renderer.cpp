@@ -43,10 +43,11 @@ void main() {
 const char* kObjectFs = R"(#version 330 core
 in vec3 v_color;
 uniform float u_id;
+uniform float u_tag;
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out float o_id;
 void main() {
-  o_color = vec4(v_color, 1.0);
+  o_color = vec4(v_color, u_tag);
   o_id = u_id;
 }
 )";
@@ -239,7 +240,9 @@ struct Renderer::Impl {
   GLuint fbo = 0, rb_color = 0, rb_id = 0, rb_depth = 0;
   GLuint sky_fbo = 0, rb_sky = 0;  // 1x1: the sky colour as OpenGL stores it
   GLuint object_prog = 0;
-  GLint u_clip_from_object = -1, u_world_rot = -1, u_sun_dir = -1, u_sun = -1, u_ambient = -1, u_unlit = -1, u_id = -1;
+  GLint u_clip_from_object = -1, u_world_rot = -1, u_sun_dir = -1, u_sun = -1, u_ambient = -1, u_unlit = -1, u_id = -1, u_tag = -1;
+  // The frame's tag, written as the alpha of every object pixel (see render()); 0: clear everything.
+  int tag = 0;
   std::vector<GpuMesh> meshes;
   detail::GroundRaster ground;  // drawn on the CPU under the objects (ground_raster.hpp says why)
   bool has_ground = false;
@@ -319,6 +322,7 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, 
   I.u_ambient = glGetUniformLocation(I.object_prog, "u_ambient");
   I.u_unlit = glGetUniformLocation(I.object_prog, "u_unlit");
   I.u_id = glGetUniformLocation(I.object_prog, "u_id");
+  I.u_tag = glGetUniformLocation(I.object_prog, "u_tag");
 
   glGenFramebuffers(1, &I.fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
@@ -468,17 +472,35 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
   }
   if (coverage != nullptr) add_rect(I.rects, target_roi_px & cv::Rect(0, 0, width_, height_));
 
-  glEnable(GL_SCISSOR_TEST);
-  for (const cv::Rect& r : I.rects) {
-    glScissor(r.x, r.y, r.width, r.height);
+  // Clearing is most of llvmpipe's work here, so the image is not cleared: each frame's objects write
+  // their own tag (1..kTags) as alpha, and after the read-back a pixel whose alpha is not this frame's
+  // tag is a stale one, shown as the sky (then the ground) as a clear would have left it. Every kTags
+  // frames everything is cleared, so tags never repeat among the stale pixels. The depth buffer is
+  // cleared where objects can show, the id buffer in the coverage region only (the only pixels read).
+  constexpr int kTags = 250;
+  if (I.tag == 0 || I.tag >= kTags) {
     glClearBufferfv(GL_COLOR, 0, sky);
     glClearBufferfv(GL_COLOR, 1, zero);
     glClearBufferfv(GL_DEPTH, 0, &one);
+    I.tag = 1;
+  } else {
+    ++I.tag;
+    glEnable(GL_SCISSOR_TEST);
+    for (const cv::Rect& r : I.rects) {
+      glScissor(r.x, r.y, r.width, r.height);
+      glClearBufferfv(GL_DEPTH, 0, &one);
+    }
+    const cv::Rect roi = target_roi_px & cv::Rect(0, 0, width_, height_);
+    if (coverage != nullptr && roi.area() > 0) {
+      glScissor(roi.x, roi.y, roi.width, roi.height);
+      glClearBufferfv(GL_COLOR, 1, zero);
+    }
+    glDisable(GL_SCISSOR_TEST);
   }
-  glDisable(GL_SCISSOR_TEST);
 
   const Eigen::Vector3f sun_dir = light.sun_dir_world.normalized().cast<float>();
   glUseProgram(I.object_prog);
+  glUniform1f(I.u_tag, static_cast<float>(I.tag) / 255.0f);
   glUniform3fv(I.u_sun_dir, 1, sun_dir.data());
   glUniform1f(I.u_sun, static_cast<float>(light.sun));
   glUniform1f(I.u_ambient, static_cast<float>(light.ambient));
@@ -538,8 +560,17 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
   std::fill(px, px + static_cast<std::size_t>(width_) * height_, I.sky_rgba);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
   glPixelStorei(GL_PACK_ROW_LENGTH, width_);
-  for (const cv::Rect& r : I.rects)
+  const uint32_t tag_bits = static_cast<uint32_t>(I.tag) << 24;
+  for (const cv::Rect& r : I.rects) {
     glReadPixels(r.x, r.y, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba_out.ptr(r.y, r.x));
+    // This frame's objects (alpha = tag) get alpha 255; stale pixels become the sky. (Rectangles may
+    // overlap: each read-back brings its pixels back as OpenGL has them, so none is seen twice here.)
+    for (int y = r.y; y < r.y + r.height; ++y) {
+      uint32_t* row = px + static_cast<std::size_t>(y) * width_;
+      for (int x = r.x; x < r.x + r.width; ++x)
+        row[x] = (row[x] & 0xFF000000u) == tag_bits ? (row[x] | 0xFF000000u) : I.sky_rgba;
+    }
+  }
   glPixelStorei(GL_PACK_ROW_LENGTH, 0);
   if (I.has_ground) {
     const double up_dot_sun = std::max(0.0, -light.sun_dir_world.normalized().z());
