@@ -240,7 +240,9 @@ TEST(Pipeline, HintsTheTrackerWithTheRangeScaleAndWhileLostWithThePredictedPosit
     ASSERT_TRUE(sc.hints[k].scale.has_value()) << "frame " << k;
     // The projected height at the predicted range over that at the selection; the prediction lags the
     // truth by under a frame of motion once the filter has converged.
-    if (k > 30) EXPECT_NEAR(*sc.hints[k].scale, sc.height_px(target_at(t), sc.nav(t, g)) / h0, 0.01) << "frame " << k;
+    if (k > 30) {
+      EXPECT_NEAR(*sc.hints[k].scale, sc.height_px(target_at(t), sc.nav(t, g)) / h0, 0.01) << "frame " << k;
+    }
   }
   EXPECT_GT(*sc.hints.back().scale, 1.15) << "the target came 3 m closer";
 
