@@ -202,6 +202,61 @@ TEST(Renderer, OccluderHidesTargetInCoverage) {
   EXPECT_EQ(behind.visible_px, open.visible_px);
 }
 
+// The image is not cleared between frames (objects tag their pixels with the frame's alpha; see
+// renderer.cpp): over 300 frames of a box sliding across the view and a wall that comes and goes, each
+// checked frame, tag wrap-around included, gives the bytes and the coverage of a fresh renderer.
+TEST(Renderer, StalePixelsOfEarlierFramesNeverShow) {
+  const int W = 160, H = 120;
+  auto make = [&](Scene& sc, int& target, int& wall) {
+    sc = make_scene(W, H);
+    ASSERT_NE(sc.renderer, nullptr);
+    auto t = sc.renderer->upload(make_box(Vec3f(0.5f, 0.5f, 1.7f), Vec3f(1, 0, 0)));
+    auto w = sc.renderer->upload(make_box(Vec3f(0.2f, 2.0f, 3.0f), Vec3f(0.5f, 0.5f, 0.5f)));
+    ASSERT_TRUE(t.ok() && w.ok());
+    target = *t;
+    wall = *w;
+  };
+  Scene s;
+  int target = -1, wall = -1;
+  make(s, target, wall);
+  const Pose3 T_world_cam((Mat3() << 0, 0, 1, 1, 0, 0, 0, 1, 0).finished(), Vec3(0, 0, -1));
+  auto items_at = [&](int k) {
+    DrawItem t;
+    t.mesh = target;
+    t.role = DrawRole::kTarget;
+    t.T_world_object = translation(Vec3(10, -4.0 + 0.03 * k, -0.85));
+    std::vector<DrawItem> items{t};
+    if ((k / 7) % 2 == 0) {
+      DrawItem w;
+      w.mesh = wall;
+      w.T_world_object = translation(Vec3(6, -2.0 + 0.02 * k, -1.5));
+      items.push_back(w);
+    }
+    return items;
+  };
+  const cv::Rect all(0, 0, W, H);
+  int checked = 0;
+  for (int k = 0; k < 300; ++k) {
+    cv::Mat rgba;
+    TargetCoverage cov;
+    ASSERT_TRUE(s.renderer->render(clip_from_world(s.camera, T_world_cam), items_at(k), Lighting{}, all, rgba, &cov).ok());
+    if (k != 1 && k != 8 && k != 137 && k != 249 && k != 250 && k != 251 && k != 299) continue;
+    Scene fresh;
+    int ft = -1, fw = -1;
+    make(fresh, ft, fw);
+    ASSERT_EQ(ft, target);
+    ASSERT_EQ(fw, wall);
+    cv::Mat want;
+    TargetCoverage want_cov;
+    ASSERT_TRUE(fresh.renderer->render(clip_from_world(s.camera, T_world_cam), items_at(k), Lighting{}, all, want, &want_cov).ok());
+    EXPECT_EQ(cv::norm(rgba, want, cv::NORM_INF), 0.0) << "frame " << k;
+    EXPECT_EQ(cov.visible_px, want_cov.visible_px) << "frame " << k;
+    EXPECT_EQ(cov.unoccluded_px, want_cov.unoccluded_px) << "frame " << k;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 7);
+}
+
 // The renderer clears, draws and reads back only where objects can show (rectangles of mesh chunks,
 // clipped to the near plane): every pixel whose ray meets an object must still show it, and no other
 // pixel may, with boxes in one mesh in front of, beside, across and behind the camera.
