@@ -447,8 +447,8 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
   const float one = 1.0f;
 
   // Where the objects can show: the rectangles of their chunks in view, and the coverage region (its id
-  // pixels are read). Only these are cleared, drawn and read back; the rest of the canvas is sky, then
-  // ground, exactly as a full clear would leave it.
+  // pixels are read). Only these are drawn and read back (and their depth cleared); the rest of the
+  // canvas is sky, then ground, exactly as a full clear would leave it.
   I.rects.clear();
   I.ranges.clear();
   std::vector<std::size_t> range_end(items.size(), 0);
