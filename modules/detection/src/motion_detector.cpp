@@ -236,7 +236,7 @@ Result<MotionDetection> MotionDetector::detect(const cv::Mat& frame) {
 
   // Seed 000 Fig. 4(b)-(c): difference, then Gaussian blur against the noise.
   cv::absdiff(cur_, *aligned, diff_);
-  diff_.setTo(0, valid_ == 0);
+  cv::bitwise_and(diff_, valid_, diff_);  // valid_ is 0 or 255: zero where the warp has no data
   if (params_.blur_sigma_px > 0.0) cv::GaussianBlur(diff_, diff_, cv::Size(), params_.blur_sigma_px);
 
   // Robust noise level: median of the blurred difference over valid pixels (most pixels are background).
@@ -260,7 +260,7 @@ Result<MotionDetection> MotionDetector::detect(const cv::Mat& frame) {
   const double sigma = 1.4826 * median;
   out.threshold = std::max(params_.diff_threshold, params_.noise_threshold_factor * sigma);
   cv::threshold(diff_, fg_, out.threshold, 255, cv::THRESH_BINARY);
-  fg_.setTo(0, valid_ == 0);
+  cv::bitwise_and(fg_, valid_, fg_);
   if (params_.closing_radius_px > 0) {
     const int k = 2 * params_.closing_radius_px + 1;
     cv::morphologyEx(fg_, fg_, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
