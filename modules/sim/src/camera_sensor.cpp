@@ -133,14 +133,13 @@ ImageNoise::ImageNoise(int width_px, int height_px, uint64_t seed) : seed_(seed)
   // z covers the uniforms in [Phi((k - 0.5) / 16), Phi((k + 0.5) / 16)). Exact up to the 2^-16
   // resolution (|x| <= 4.2), four values per 64-bit draw: 3 million values in a few milliseconds
   // instead of 150 ms of std::normal_distribution, and the same on every standard library.
+  std::array<double, 254> upper{};  // Phi((k + 0.5) / 16) for k = -127..126
+  for (int k = -127; k < 127; ++k) upper[static_cast<std::size_t>(k + 127)] = 0.5 * std::erfc(-((k + 0.5) / kZScale) / std::sqrt(2.0));
   std::array<int8_t, 65536> table{};
-  {
-    int k = -127;
-    for (int i = 0; i < 65536; ++i) {
-      const double u = (i + 0.5) / 65536.0;
-      while (k < 127 && u >= 0.5 * std::erfc(-((k + 0.5) / kZScale) / std::sqrt(2.0))) ++k;
-      table[static_cast<std::size_t>(i)] = static_cast<int8_t>(k);
-    }
+  for (int i = 0, k = -127; i < 65536; ++i) {
+    const double u = (i + 0.5) / 65536.0;
+    while (k < 127 && u >= upper[static_cast<std::size_t>(k + 127)]) ++k;
+    table[static_cast<std::size_t>(i)] = static_cast<int8_t>(k);
   }
   Rng rng(seed, "camera_noise");
   auto& engine = rng.engine();

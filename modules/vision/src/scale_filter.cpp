@@ -80,11 +80,9 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
                          std::max(1, int(std::lround(model_px_.height * largest * kBaseOversample))));
   sampler_.sample(image, centre, cv::Size2d(target.width * largest, target.height * largest), base_px, base_);
   const cv::Mat* base = &base_;
-  if (base_.channels() == 3) {
-    if (grey_hog_) {
-      cv::cvtColor(base_, grey_base_, cv::COLOR_BGR2GRAY);
-      base = &grey_base_;
-    }
+  if (grey_hog_ && base_.channels() == 3) {
+    cv::cvtColor(base_, grey_base_, cv::COLOR_BGR2GRAY);
+    base = &grey_base_;
   }
   const cv::Point2d base_centre(base_px.width / 2.0, base_px.height / 2.0);
   // Base pixels per target pixel, per axis.
