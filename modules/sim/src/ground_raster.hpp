@@ -41,6 +41,10 @@ class GroundRaster {
   // right, each padded by one texel of its wrap, so a level's origin follows from its number.
   struct Atlas {
     std::vector<uint32_t> texels;  // RGBA
+    // The bilinear atlas (with_pairs): texel i and the one below it, i + stride, side by side at 2 i,
+    // so that one 16-byte load at 2 i holds a pixel's whole 2x2 footprint, t(x, y), t(x, y + 1),
+    // t(x + 1, y), t(x + 1, y + 1). `texels` is then left empty.
+    std::vector<uint32_t> pairs;
     int stride = 0;                // texels per atlas row
     int w0 = 0, h0 = 0;            // level 0 size (powers of two)
     int levels = 0;                // down to the level whose smaller side is 1
@@ -52,7 +56,7 @@ class GroundRaster {
       return static_cast<std::size_t>(y) * stride + x;
     }
   };
-  static Atlas build(const cv::Mat& bgr, bool mirror);
+  static Atlas build(const cv::Mat& bgr, bool mirror, bool with_pairs);
 
   Atlas macro_, detail_;
   double north_max_m_ = 0, east_min_m_ = 0;
