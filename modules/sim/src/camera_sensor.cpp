@@ -88,9 +88,37 @@ SKYTRACK_SIM_CLONES void narrow_row(uint16_t* __restrict acc, uint8_t* __restric
   }
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SKYTRACK_BLUR_AVX2 1
+// One output row, 32 bytes at a time with every tap summed in registers: the row accumulator of the
+// loop below never goes to memory (-?? % of the blur on an AVX2 AMD EPYC). The same sums, so the same
+// bytes: unpacking a byte above a zero byte gives src << 8 in a 16-bit lane, and the unpack's lane
+// order is undone by the pack.
+__attribute__((target("avx2"))) void blur_row_avx2(const uint8_t* const* src, const uint16_t* w, std::size_t taps, uint16_t init,
+                                                   uint8_t* out, int n) {
+  const __m256i zero = _mm256_setzero_si256(), start = _mm256_set1_epi16(static_cast<int16_t>(init));
+  int i = 0;
+  for (; i + 32 <= n; i += 32) {
+    __m256i lo = start, hi = start;
+    for (std::size_t t = 0; t < taps; ++t) {
+      const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src[t] + i));
+      const __m256i wt = _mm256_set1_epi16(static_cast<int16_t>(w[t]));
+      lo = _mm256_add_epi16(lo, _mm256_mulhi_epu16(_mm256_unpacklo_epi8(zero, x), wt));
+      hi = _mm256_add_epi16(hi, _mm256_mulhi_epu16(_mm256_unpackhi_epi8(zero, x), wt));
+    }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + i), _mm256_packus_epi16(_mm256_srli_epi16(lo, 8), _mm256_srli_epi16(hi, 8)));
+  }
+  for (; i < n; ++i) {
+    uint16_t a = init;
+    for (std::size_t t = 0; t < taps; ++t) a = static_cast<uint16_t>(a + ((static_cast<uint32_t>(src[t][i]) << 8) * w[t] >> 16));
+    out[i] = static_cast<uint8_t>(a >> 8);
+  }
+}
+#endif
+
 }  // namespace
 
-void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out) {
+void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out, Path path) {
   CV_Assert(in.depth() == CV_8U && kernel.type() == CV_32F && kernel.rows % 2 == 1 && kernel.cols % 2 == 1);
   CV_Assert(in.data != out.data);
   const int ax = kernel.cols / 2, ay = kernel.rows / 2, cn = in.channels();
@@ -119,6 +147,22 @@ void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& 
   const auto init = static_cast<uint16_t>(128 + std::min<std::size_t>(taps_.size() / 2, 127));
   out.create(in.size(), in.type());
   const int n = in.cols * cn;
+#if defined(SKYTRACK_BLUR_AVX2)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2 && path == Path::kBest) {
+    std::vector<const uint8_t*>& src = tap_rows_;
+    std::vector<uint16_t>& w = tap_weights_;
+    src.resize(taps_.size());
+    w.resize(taps_.size());
+    for (std::size_t t = 0; t < taps_.size(); ++t) w[t] = static_cast<uint16_t>(taps_[t].w);
+    for (int y = 0; y < in.rows; ++y) {
+      for (std::size_t t = 0; t < taps_.size(); ++t)
+        src[t] = padded_.ptr<uint8_t>(y + ay + taps_[t].dy) + static_cast<std::ptrdiff_t>(ax + taps_[t].dx) * cn;
+      blur_row_avx2(src.data(), w.data(), taps_.size(), init, out.ptr<uint8_t>(y), n);
+    }
+    return;
+  }
+#endif
   acc_.assign(static_cast<std::size_t>(n), init);
   for (int y = 0; y < in.rows; ++y) {
     for (const Tap& t : taps_)

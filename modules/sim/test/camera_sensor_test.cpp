@@ -98,6 +98,29 @@ TEST(MotionBlur, FilterMatchesTheKernelConvolution) {
   EXPECT_EQ(cv::norm(flat, got, cv::NORM_INF), 0.0);
 }
 
+// The AVX2 rows (every tap summed in registers) give the portable loop's bytes: 1 to 4 channels, widths
+// around the 32-byte step, short and long kernels, saturated and dark images.
+TEST(MotionBlur, VectorAndPortablePathsGiveTheSameBytes) {
+  MotionBlurFilter best, portable;
+  int compared = 0;
+  for (const int cn : {1, 3, 4})
+    for (const int width : {5, 32, 43, 640})
+      for (const Vec2& d : {Vec2(0.8, 0.1), Vec2(-2.5, 1.5), Vec2(0.3, -7.0), Vec2(12.0, 5.0)}) {
+        cv::Mat img(23, width, CV_8UC(cn));
+        cv::randu(img, 0, 256);
+        img.rowRange(0, 4).setTo(cv::Scalar::all(255));
+        img.rowRange(4, 8).setTo(cv::Scalar::all(0));
+        const cv::Mat k = motion_blur_kernel(d);
+        cv::Mat a, b;
+        best.apply(img, k, a, MotionBlurFilter::Path::kBest);
+        portable.apply(img, k, b, MotionBlurFilter::Path::kPortable);
+        ASSERT_EQ(a.size(), b.size());
+        EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << cn << " " << width << " " << d.transpose();
+        ++compared;
+      }
+  EXPECT_EQ(compared, 48);
+}
+
 TEST(FrameLink, DropsInBurstsWithTheConfiguredRate) {
   FrameFaultParams p;
   p.drop_probability = 0.1;

@@ -103,7 +103,9 @@ cv::Mat motion_blur_kernel(const Vec2& displacement_px);
 // only. `out` must not be `in`.
 class MotionBlurFilter {
  public:
-  void apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out);
+  // `path`: the fastest code this CPU runs (AVX2), or the portable loop (the same bytes; a test compares them).
+  enum class Path { kBest, kPortable };
+  void apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out, Path path = Path::kBest);
 
  private:
   struct Tap {
@@ -112,6 +114,8 @@ class MotionBlurFilter {
   };
   std::vector<Tap> taps_;
   std::vector<uint16_t> acc_;  // one row, in 1/256 DN
+  std::vector<const uint8_t*> tap_rows_;  // per tap, its source row (the AVX2 path)
+  std::vector<uint16_t> tap_weights_;
   cv::Mat padded_;
 };
 
