@@ -149,7 +149,6 @@ struct RowJob {
   float g0, g1, g2, zr;                    // g and z_ndc at u = 0 of this row
   float h00, h01, h10, h11, h20, h21, zs;  // their steps along u (and the v steps of g for derivatives)
   float sx, sy, ex0, ny0, ext, offx, offy;
-  float fw0, fh0;
   int w0, h0, stride, max_level, mirror, width;
   // Detail texture (used when didx != nullptr).
   float dscale, doff, drho;
@@ -179,7 +178,6 @@ SKYTRACK_GROUND_CLONES void coordinate_row(const RowJob& j) {
   const float g0 = j.g0, g1 = j.g1, g2 = j.g2, zr = j.zr, zs = j.zs;
   const float h00 = j.h00, h01 = j.h01, h10 = j.h10, h11 = j.h11, h20 = j.h20, h21 = j.h21;
   const float sx = j.sx, sy = j.sy, ex0 = j.ex0, ny0 = j.ny0, ext = j.ext, offx = j.offx, offy = j.offy;
-  const float fw0 = j.fw0, fh0 = j.fh0;
   const int w0 = j.w0, h0 = j.h0, stride = j.stride, max_level = j.max_level, mirror = j.mirror;
   const float dscale = j.dscale, doff = j.doff, drho = j.drho;
   const int dw0 = j.dw0, dh0 = j.dh0, dstride = j.dstride, dmax_level = j.dmax_level;
@@ -214,7 +212,7 @@ SKYTRACK_GROUND_CLONES void coordinate_row(const RowJob& j) {
     L = L > max_level ? max_level : L;
     const i8 scale_bits = (127 - L) << 23;
     SKYTRACK_BITCAST(f8, scale, scale_bits);  // 2^-L
-    const i8 wl = __builtin_convertvector(fw0 * scale, i8), hl = __builtin_convertvector(fh0 * scale, i8);
+    const i8 wl = w0 >> L, hl = h0 >> L;  // the level's size
     // Continuous level-L texel coordinates (plus whole periods, so positive), 7 fractional bits.
     const f8 cxf = ((e - ex0) * sx + offx) * scale * 128.0f, cyf = ((ny0 - n) * sy + offy) * scale * 128.0f;
     const i8 cx = __builtin_convertvector(valid ? cxf : 0.0f, i8), cy = __builtin_convertvector(valid ? cyf : 0.0f, i8);
@@ -222,8 +220,10 @@ SKYTRACK_GROUND_CLONES void coordinate_row(const RowJob& j) {
     // at c - 1/2, from texel -1 to texel size (the padding).
     const i8 pw = wl << 7, ph = hl << 7;
     i8 rx = cx & ((pw << mirror) - 1), ry = cy & ((ph << mirror) - 1);
-    rx = rx < 2 * pw - rx ? rx : 2 * pw - rx;  // repeat: rx < pw already
-    ry = ry < 2 * ph - ry ? ry : 2 * ph - ry;
+    if (mirror) {  // repeat: rx < pw already
+      rx = rx < 2 * pw - rx ? rx : 2 * pw - rx;
+      ry = ry < 2 * ph - ry ? ry : 2 * ph - ry;
+    }
     rx -= 64;
     ry -= 64;
     const i8 ox = L == 0 ? 1 : w0 + 3, oy = L == 0 ? 1 : h0 - 2 * hl + 2 * L - 1;
@@ -389,8 +389,6 @@ void GroundRaster::draw(const Eigen::Matrix4d& M, float light, cv::Mat& rgba, Sh
   j.ext = static_cast<float>(extent_m_);
   j.offx = offset_x_;
   j.offy = offset_y_;
-  j.fw0 = static_cast<float>(macro_.w0);
-  j.fh0 = static_cast<float>(macro_.h0);
   j.w0 = macro_.w0;
   j.h0 = macro_.h0;
   j.stride = macro_.stride;
