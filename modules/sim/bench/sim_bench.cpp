@@ -1,14 +1,17 @@
 // Per-frame cost of the simulator on the default scenario (640x360, llvmpipe on the calling thread,
 // OpenCV single-threaded):
 //   build-*/modules/sim/sim_bench --benchmark_filter=.
+// BM_MotionBlurVectorVsPortable times the blur alone, its vector rows against the portable loop.
 // BM_DefaultScenario runs the scenario for `range(0)` simulated seconds with the drone hovering and
 // reports per rendered frame the wall time in render + effects, the wall time of the whole step and the
 // CPU time of the process (all threads), and the real-time factors by wall and by CPU time.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <ctime>
 #include <opencv2/core.hpp>
 
+#include "skytrack/sim/camera_sensor.hpp"
 #include "skytrack/sim/simulator.hpp"
 
 namespace {
@@ -86,6 +89,32 @@ void BM_DefaultScenarioNoRender(benchmark::State& state) {
   run(state, sc);
 }
 BENCHMARK(BM_DefaultScenarioNoRender)->Arg(180)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The motion blur on a 640x360 BGR frame, its AVX2 rows against the portable loop (the same bytes), for
+// a motion of range(0) / 2 px along x and range(0) / 8 px along y over the exposure. The two run
+// alternately, ten calls at a time, and the fastest round of each is kept: this machine's speed drifts
+// by a third within minutes, so only interleaved timings compare.
+void BM_MotionBlurVectorVsPortable(benchmark::State& state) {
+  using Path = skytrack::sim::MotionBlurFilter::Path;
+  cv::Mat img(360, 640, CV_8UC3), out;
+  cv::randu(img, 0, 256);
+  const cv::Mat k = skytrack::sim::motion_blur_kernel(skytrack::Vec2(state.range(0) / 2.0, state.range(0) / 8.0));
+  skytrack::sim::MotionBlurFilter f;
+  double best[2] = {1e300, 1e300};
+  for (auto _ : state) {
+    for (int p = 0; p < 2; ++p) {
+      const skytrack::Stopwatch sw;
+      for (int i = 0; i < 10; ++i) f.apply(img, k, out, p == 0 ? Path::kBest : Path::kPortable);
+      benchmark::DoNotOptimize(out.data);
+      best[p] = std::min(best[p], sw.elapsed_s() / 10.0);
+    }
+  }
+  state.counters["taps"] = cv::countNonZero(k);
+  state.counters["vector_us"] = 1e6 * best[0];
+  state.counters["portable_us"] = 1e6 * best[1];
+  state.counters["vector_over_portable"] = best[0] / best[1];
+}
+BENCHMARK(BM_MotionBlurVectorVsPortable)->Arg(3)->Arg(8)->Arg(16)->Iterations(40)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
