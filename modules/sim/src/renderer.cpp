@@ -251,6 +251,8 @@ struct Renderer::Impl {
   // index ranges of its chunks in view.
   std::vector<cv::Rect> rects;
   std::vector<std::pair<GLsizei, GLsizei>> ranges;  // (first index, count)
+  std::vector<GLsizei> counts;                        // one item's ranges, for glMultiDrawElements
+  std::vector<const void*> offsets;
   std::array<float, 4> sky_cached{-1.f, -1.f, -1.f, -1.f};
   uint32_t sky_rgba = 0;
 
@@ -527,9 +529,14 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
       if (g.cull) glEnable(GL_CULL_FACE);
       else glDisable(GL_CULL_FACE);
       glBindVertexArray(g.vao);
-      for (std::size_t k = r0; k < r1; ++k)
-        glDrawElements(GL_TRIANGLES, I.ranges[k].second, GL_UNSIGNED_INT,
-                       reinterpret_cast<const void*>(static_cast<std::uintptr_t>(I.ranges[k].first) * sizeof(uint32_t)));
+      // The item's ranges in one call (the same triangles in the same order as one draw per range).
+      I.counts.clear();
+      I.offsets.clear();
+      for (std::size_t k = r0; k < r1; ++k) {
+        I.counts.push_back(I.ranges[k].second);
+        I.offsets.push_back(reinterpret_cast<const void*>(static_cast<std::uintptr_t>(I.ranges[k].first) * sizeof(uint32_t)));
+      }
+      glMultiDrawElements(GL_TRIANGLES, I.counts.data(), GL_UNSIGNED_INT, I.offsets.data(), static_cast<GLsizei>(I.counts.size()));
     }
   };
   // The id buffer (cleared to 0): targets first, writing 1; then everything else writes 0.5 through a
