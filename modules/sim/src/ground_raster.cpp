@@ -282,6 +282,12 @@ void shade_row_scalar(const ShadeJob& j) {
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #define SKYTRACK_GROUND_AVX2 1
+// Inside the closed loop the ground's texels are no longer in the caches when a frame starts (llvmpipe,
+// the image effects and the tracker run in between): the shading took 1.8 ms a frame there against
+// 1.25 ms alone. The coordinate pass has the whole row's texel indices ready, so the shading prefetches
+// the footprints 32 pixels ahead, one every second pixel (neighbours share lines): -10 to -18 % of the
+// ground inside the loop (alternating runs), nothing alone.
+constexpr int kPrefetchAhead = 32, kPrefetchStep = 2;
 // Eight pixels at a time with AVX2 gathers. The bilinear lerps run on two 16-bit fields per 32-bit lane
 // (R and B, then G and A): a (128 - f) + b f <= 255 * 128 fits a field, and a + floor((b - a) f / 128) =
 // floor((a (128 - f) + b f) / 128), so this gives shade_portable's bytes.
@@ -303,6 +309,9 @@ __attribute__((target("avx2"))) void shade_row_avx2(const ShadeJob& j) {
                   SKYTRACK_LERP16(SKYTRACK_FIELDS(t01, shift), SKYTRACK_FIELDS(t11, shift), gy2, fy2), gx2, fx2)
   int u = 0;
   for (; u + 8 <= j.width; u += 8) {
+    if (u + kPrefetchAhead + 8 <= j.width)
+      for (int k = 0; k < 8; k += kPrefetchStep)
+        _mm_prefetch(reinterpret_cast<const char*>(tp + 2 * static_cast<std::ptrdiff_t>(j.idx[u + kPrefetchAhead + k])), _MM_HINT_T0);
     const __m256i id = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.idx + u));
     const __m256i px = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(j.row + u));
     const __m256i m = _mm256_and_si256(_mm256_cmpgt_epi32(id, none), _mm256_cmpeq_epi32(_mm256_srli_epi32(px, 24), zero));
