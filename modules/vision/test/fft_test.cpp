@@ -42,6 +42,32 @@ cd naive_dft(const cv::Mat& x, int k, int l) {
   return sum;
 }
 
+// The kept plans give cv::dft's bytes: every transform the tracker uses, sizes of both parities, whole
+// matrices and row ranges of a taller one, each size twice (the second time from the kept plan).
+TEST(Fft, KeptPlansGiveCvDftsBytes) {
+  int compared = 0;
+  for (int pass = 0; pass < 2; ++pass)
+    for (const cv::Size size : {cv::Size(24, 24), cv::Size(17, 1), cv::Size(15, 40), cv::Size(32, 18), cv::Size(1, 9)})
+      for (const bool rows : {false, true}) {
+        const cv::Mat x = random_real(size.height, size.width, 7u + static_cast<uint64_t>(size.area()));
+        cv::Mat tall(3 * size.height, size.width, CV_32FC2, cv::Scalar::all(0));
+        cv::Mat X = tall.rowRange(size.height, 2 * size.height), expect;
+        fft::forward(x, X, rows);
+        cv::dft(x, expect, cv::DFT_COMPLEX_OUTPUT | (rows ? cv::DFT_ROWS : 0));
+        EXPECT_EQ(cv::norm(X, expect, cv::NORM_INF), 0.0) << size << rows;
+        cv::Mat back, expect_back, complex_back, expect_complex;
+        fft::inverse_real(X, back, rows);
+        cv::dft(expect, expect_back, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT | (rows ? cv::DFT_ROWS : 0));
+        EXPECT_EQ(cv::norm(back, expect_back, cv::NORM_INF), 0.0) << size << rows;
+        const cv::Mat z = random_complex(size.height, size.width, 11u + static_cast<uint64_t>(size.area()));
+        fft::inverse(z, complex_back, rows);
+        cv::dft(z, expect_complex, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT | (rows ? cv::DFT_ROWS : 0));
+        EXPECT_EQ(cv::norm(complex_back, expect_complex, cv::NORM_INF), 0.0) << size << rows;
+        ++compared;
+      }
+  EXPECT_EQ(compared, 20);
+}
+
 TEST(Fft, ForwardMatchesNaiveDft) {
   for (auto [rows, cols] : {std::pair{6, 10}, std::pair{5, 7}, std::pair{1, 9}, std::pair{12, 12}}) {
     const cv::Mat x = random_real(rows, cols, uint64_t(rows * 100 + cols));
