@@ -576,10 +576,13 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
     glReadPixels(r.x, r.y, r.width, r.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba_out.ptr(r.y, r.x));
     // This frame's objects (alpha = tag) get alpha 255; stale pixels become the sky. (Rectangles may
     // overlap: each read-back brings its pixels back as OpenGL has them, so none is seen twice here.)
+    // (Sky and width in locals: read through references they could alias the row's unsigned ints,
+    // which kept this loop scalar.)
+    const uint32_t sky_px = I.sky_rgba;
+    const int rw = r.width;
     for (int y = r.y; y < r.y + r.height; ++y) {
-      uint32_t* row = px + static_cast<std::size_t>(y) * width_;
-      for (int x = r.x; x < r.x + r.width; ++x)
-        row[x] = (row[x] & 0xFF000000u) == tag_bits ? (row[x] | 0xFF000000u) : I.sky_rgba;
+      uint32_t* row = px + static_cast<std::size_t>(y) * width_ + r.x;
+      for (int x = 0; x < rw; ++x) row[x] = (row[x] & 0xFF000000u) == tag_bits ? (row[x] | 0xFF000000u) : sky_px;
     }
   }
   glPixelStorei(GL_PACK_ROW_LENGTH, 0);
