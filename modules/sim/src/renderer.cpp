@@ -474,17 +474,12 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
   }
   if (coverage != nullptr) add_rect(I.rects, target_roi_px & cv::Rect(0, 0, width_, height_));
 
-  // Clearing is most of llvmpipe's work here (a scissored clear is drawn as a quad, fragment by
-  // fragment), so nothing is cleared but every kTags frames:
-  //  - colour: each frame's objects write their own tag (1..kTags) as alpha, and after the read-back a
-  //    pixel whose alpha is not this frame's tag is a stale one, shown as the sky (then the ground) as
-  //    a clear would have left it;
-  //  - depth: frame `tag` draws into its own slice of the depth range, nearer than every earlier
-  //    frame's, so what earlier frames left is behind everything this frame draws (the old depth test
-  //    against a cleared buffer, at 1/kTags of the depth resolution: about 1 mm at 10 m, 9 mm at 30 m);
-  //  - the id buffer: in the coverage region only (the only pixels read).
-  // Dropping the scissored depth clears over the objects' rectangles halved llvmpipe's rasterisation.
-  constexpr int kTags = 16;
+  // Clearing is most of llvmpipe's work here, so the image is not cleared: each frame's objects write
+  // their own tag (1..kTags) as alpha, and after the read-back a pixel whose alpha is not this frame's
+  // tag is a stale one, shown as the sky (then the ground) as a clear would have left it. Every kTags
+  // frames everything is cleared, so tags never repeat among the stale pixels. The depth buffer is
+  // cleared where objects can show, the id buffer in the coverage region only (the only pixels read).
+  constexpr int kTags = 250;
   if (I.tag == 0 || I.tag >= kTags) {
     glClearBufferfv(GL_COLOR, 0, sky);
     glClearBufferfv(GL_COLOR, 1, zero);
@@ -492,17 +487,18 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
     I.tag = 1;
   } else {
     ++I.tag;
+    glEnable(GL_SCISSOR_TEST);
+    for (const cv::Rect& r : I.rects) {
+      glScissor(r.x, r.y, r.width, r.height);
+      glClearBufferfv(GL_DEPTH, 0, &one);
+    }
     const cv::Rect roi = target_roi_px & cv::Rect(0, 0, width_, height_);
     if (coverage != nullptr && roi.area() > 0) {
-      glEnable(GL_SCISSOR_TEST);
       glScissor(roi.x, roi.y, roi.width, roi.height);
       glClearBufferfv(GL_COLOR, 1, zero);
-      glDisable(GL_SCISSOR_TEST);
     }
+    glDisable(GL_SCISSOR_TEST);
   }
-  // Slice [kTags - tag, kTags - tag + 1) / kTags, a hair short of its far end so that no depth of
-  // this frame equals the near end of the previous frame's slice.
-  glDepthRange(static_cast<double>(kTags - I.tag) / kTags, (static_cast<double>(kTags - I.tag + 1) - 1.0 / 64.0) / kTags);
 
   const Eigen::Vector3f sun_dir = light.sun_dir_world.normalized().cast<float>();
   glUseProgram(I.object_prog);
