@@ -52,6 +52,27 @@ void main() {
 }
 )";
 
+// Resets the depth buffer to 1.0 (what glClearBufferfv(GL_DEPTH, 1.0) stores) over a set of window
+// rectangles in one draw. llvmpipe has no scissored clears: Mesa's state tracker draws each one as a
+// quad, saving and restoring the pipeline state around it. One draw for all the rectangles: -3 % of
+// the OpenGL part of a frame (0.975 against 1.001 ms, the two alternating frame by frame in one run,
+// seed 1, 60 s; 4.75 rectangles a frame). The quads' edges sit on whole pixels (centres at .5), so
+// they cover exactly the rectangles' pixels, as the scissor did; the depth is exactly 1.0, colour
+// writes are masked off. The same frames.
+const char* kDepthResetVs = R"(#version 330 core
+layout(location = 0) in vec2 a_px;
+uniform vec2 u_ndc_per_px;
+void main() {
+  gl_Position = vec4(a_px * u_ndc_per_px - 1.0, 0.0, 1.0);
+}
+)";
+
+const char* kDepthResetFs = R"(#version 330 core
+void main() {
+  gl_FragDepth = 1.0;
+}
+)";
+
 struct EglDisplayState {
   EGLDisplay display = EGL_NO_DISPLAY;
   std::string error;
@@ -240,6 +261,9 @@ struct Renderer::Impl {
   GLuint fbo = 0, rb_color = 0, rb_id = 0, rb_depth = 0;
   GLuint sky_fbo = 0, rb_sky = 0;  // 1x1: the sky colour as OpenGL stores it
   GLuint object_prog = 0;
+  GLuint reset_prog = 0, reset_vao = 0, reset_vbo = 0;  // the depth reset (kDepthResetVs)
+  GLint u_ndc_per_px = -1;
+  std::vector<float> reset_vertices;                      // per frame: two triangles per rectangle
   GLint u_clip_from_object = -1, u_world_rot = -1, u_sun_dir = -1, u_sun = -1, u_ambient = -1, u_unlit = -1, u_id = -1, u_tag = -1;
   // The frame's tag, written as the alpha of every object pixel (see render()); 0: clear everything.
   int tag = 0;
@@ -277,6 +301,9 @@ Renderer::~Renderer() {
     GLuint rbs[] = {impl_->rb_color, impl_->rb_id, impl_->rb_depth, impl_->rb_sky};
     glDeleteRenderbuffers(4, rbs);
     glDeleteProgram(impl_->object_prog);
+    glDeleteProgram(impl_->reset_prog);
+    glDeleteVertexArrays(1, &impl_->reset_vao);
+    glDeleteBuffers(1, &impl_->reset_vbo);
   }
   eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (impl_->surface != EGL_NO_SURFACE) eglDestroySurface(impl_->display, impl_->surface);
@@ -325,6 +352,19 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, 
   I.u_unlit = glGetUniformLocation(I.object_prog, "u_unlit");
   I.u_id = glGetUniformLocation(I.object_prog, "u_id");
   I.u_tag = glGetUniformLocation(I.object_prog, "u_tag");
+  auto rp = compile_program(kDepthResetVs, kDepthResetFs, "depth reset");
+  if (!rp) return rp.error();
+  I.reset_prog = *rp;
+  I.u_ndc_per_px = glGetUniformLocation(I.reset_prog, "u_ndc_per_px");
+  glUseProgram(I.reset_prog);
+  glUniform2f(I.u_ndc_per_px, 2.0f / static_cast<float>(width_px), 2.0f / static_cast<float>(height_px));
+  glGenVertexArrays(1, &I.reset_vao);
+  glBindVertexArray(I.reset_vao);
+  glGenBuffers(1, &I.reset_vbo);
+  glBindBuffer(GL_ARRAY_BUFFER, I.reset_vbo);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+  glBindVertexArray(0);
 
   glGenFramebuffers(1, &I.fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, I.fbo);
@@ -487,11 +527,27 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
     I.tag = 1;
   } else {
     ++I.tag;
-    glEnable(GL_SCISSOR_TEST);
+    I.reset_vertices.clear();
     for (const cv::Rect& r : I.rects) {
-      glScissor(r.x, r.y, r.width, r.height);
-      glClearBufferfv(GL_DEPTH, 0, &one);
+      const auto x0 = static_cast<float>(r.x), y0 = static_cast<float>(r.y);
+      const auto x1 = static_cast<float>(r.x + r.width), y1 = static_cast<float>(r.y + r.height);
+      I.reset_vertices.insert(I.reset_vertices.end(), {x0, y0, x1, y0, x1, y1, x0, y0, x1, y1, x0, y1});
     }
+    if (!I.reset_vertices.empty()) {
+      glUseProgram(I.reset_prog);
+      glBindVertexArray(I.reset_vao);
+      glBindBuffer(GL_ARRAY_BUFFER, I.reset_vbo);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(I.reset_vertices.size() * sizeof(float)), I.reset_vertices.data(),
+                   GL_STREAM_DRAW);
+      glDisable(GL_CULL_FACE);
+      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      glDepthFunc(GL_ALWAYS);
+      glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(I.reset_vertices.size() / 2));
+      glDepthFunc(GL_LESS);
+      glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      glBindVertexArray(0);
+    }
+    glEnable(GL_SCISSOR_TEST);
     const cv::Rect roi = target_roi_px & cv::Rect(0, 0, width_, height_);
     if (coverage != nullptr && roi.area() > 0) {
       glScissor(roi.x, roi.y, roi.width, roi.height);
