@@ -426,11 +426,11 @@ int run_distance_error_map(const SimOptions& o) {
 // Transparent huge pages for the heap that the run's big buffers come from. The start-up writes a few
 // hundred megabytes once (the procedural ground's noise octaves, the texture atlas), and in a virtual
 // machine each 4 KiB page's first-touch fault is slow: with 2 MiB pages the start-up (to the first
-// frame) took 0.94 and 0.82 s instead of 1.26 and 1.24 s (alternating runs, seed 1). The kernel's default policy here is "madvise", so the range is advised: a block
-// below the mmap threshold is taken from the heap untouched, advised and given back, and later blocks
-// are carved from it (the trim threshold keeps it in the heap). What glibc's
-// `glibc.malloc.hugetlb=1` tunable does, without an environment variable. Best effort: where the
-// kernel has no THP or refuses, nothing changes.
+// frame) took 0.94 and 0.82 s instead of 1.26 and 1.24 s (alternating runs, seed 1). The kernel's
+// default policy here is "madvise", so the range is advised: a block below the mmap threshold is taken
+// from the heap untouched, advised and given back, and later blocks are carved from it (the trim
+// threshold keeps it in the heap). What glibc's `glibc.malloc.hugetlb=1` tunable does, without an
+// environment variable. Best effort: where the kernel has no THP or refuses, nothing changes.
 void advise_huge_heap(std::size_t bytes) {
 #if defined(MADV_HUGEPAGE)
   void* p = std::malloc(bytes);

@@ -262,7 +262,6 @@ struct Renderer::Impl {
   GLuint sky_fbo = 0, rb_sky = 0;  // 1x1: the sky colour as OpenGL stores it
   GLuint object_prog = 0;
   GLuint reset_prog = 0, reset_vao = 0, reset_vbo = 0;  // the depth reset (kDepthResetVs)
-  GLint u_ndc_per_px = -1;
   std::vector<float> reset_vertices;                      // per frame: two triangles per rectangle
   GLint u_clip_from_object = -1, u_world_rot = -1, u_sun_dir = -1, u_sun = -1, u_ambient = -1, u_unlit = -1, u_id = -1, u_tag = -1;
   // The frame's tag, written as the alpha of every object pixel (see render()); 0: clear everything.
@@ -355,9 +354,8 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, 
   auto rp = compile_program(kDepthResetVs, kDepthResetFs, "depth reset");
   if (!rp) return rp.error();
   I.reset_prog = *rp;
-  I.u_ndc_per_px = glGetUniformLocation(I.reset_prog, "u_ndc_per_px");
   glUseProgram(I.reset_prog);
-  glUniform2f(I.u_ndc_per_px, 2.0f / static_cast<float>(width_px), 2.0f / static_cast<float>(height_px));
+  glUniform2f(glGetUniformLocation(I.reset_prog, "u_ndc_per_px"), 2.0f / static_cast<float>(width_px), 2.0f / static_cast<float>(height_px));
   glGenVertexArrays(1, &I.reset_vao);
   glBindVertexArray(I.reset_vao);
   glGenBuffers(1, &I.reset_vbo);
