@@ -1,5 +1,7 @@
 #include "skytrack/detection/motion_detector.hpp"
 
+#include "components.hpp"
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -240,17 +242,22 @@ Result<MotionDetection> MotionDetector::detect(const cv::Mat& frame) {
   if (params_.blur_sigma_px > 0.0) cv::GaussianBlur(diff_, diff_, cv::Size(), params_.blur_sigma_px);
 
   // Robust noise level: median of the blurred difference over valid pixels (most pixels are background).
-  std::array<int, 256> hist{};
-  int n_valid = 0;
+  // Four interleaved counts, invalid pixels in the upper half of each: no branch, and neighbouring
+  // pixels (mostly of the same few small values) do not wait on each other's increments.
+  std::array<std::array<int, 512>, 4> counts{};
   for (int y = 0; y < size.height; ++y) {
     const unsigned char* d = diff_.ptr<unsigned char>(y);
     const unsigned char* v = valid_.ptr<unsigned char>(y);
-    for (int x = 0; x < size.width; ++x) {
-      if (v[x]) {
-        ++hist[d[x]];
-        ++n_valid;
-      }
-    }
+    int x = 0;
+    for (; x + 4 <= size.width; x += 4)
+      for (int k = 0; k < 4; ++k) ++counts[std::size_t(k)][std::size_t(d[x + k] | (v[x + k] ? 0 : 256))];
+    for (; x < size.width; ++x) ++counts[0][std::size_t(d[x] | (v[x] ? 0 : 256))];
+  }
+  std::array<int, 256> hist{};
+  int n_valid = 0;
+  for (std::size_t i = 0; i < 256; ++i) {
+    hist[i] = counts[0][i] + counts[1][i] + counts[2][i] + counts[3][i];
+    n_valid += hist[i];
   }
   int median = 0;
   for (int acc = 0; median < 255; ++median) {
@@ -267,17 +274,17 @@ Result<MotionDetection> MotionDetector::detect(const cv::Mat& frame) {
   }
 
   // Seed 000 Fig. 4(d): foreground blobs.
-  const int n = cv::connectedComponentsWithStats(fg_, labels_, stats_, centroids_, 8, CV_32S);
+  std::vector<detail::Component> components;
+  detail::foreground_components(fg_, components, labels_, stats_, centroids_);
   const double inv = 1.0 / scale_;
   const double max_area = params_.max_blob_area_fraction * double(frame.cols) * frame.rows;
-  for (int i = 1; i < n; ++i) {
-    const double area = stats_.at<int>(i, cv::CC_STAT_AREA) * inv * inv;
+  for (const detail::Component& c : components) {
+    const double area = c.area * inv * inv;
     if (area < params_.min_blob_area_px || area > max_area) continue;
     Blob b;
     b.area_px = area;
-    b.centroid_px = cv::Point2d(centroids_.at<double>(i, 0) * inv, centroids_.at<double>(i, 1) * inv);
-    b.box_px = cv::Rect2d(stats_.at<int>(i, cv::CC_STAT_LEFT) * inv, stats_.at<int>(i, cv::CC_STAT_TOP) * inv,
-                          stats_.at<int>(i, cv::CC_STAT_WIDTH) * inv, stats_.at<int>(i, cv::CC_STAT_HEIGHT) * inv);
+    b.centroid_px = cv::Point2d(c.centroid.x * inv, c.centroid.y * inv);
+    b.box_px = cv::Rect2d(c.left * inv, c.top * inv, c.width * inv, c.height * inv);
     out.blobs.push_back(b);
   }
   std::sort(out.blobs.begin(), out.blobs.end(), [](const Blob& a, const Blob& b) { return a.area_px > b.area_px; });
