@@ -97,9 +97,36 @@ void MotionDetector::estimate_motion(const cv::Mat& prev, const cv::Mat& cur, Mo
   H_work = cv::Matx33d::eye();
   out.model = MotionModel::kIdentity;
   if (!params_.compensate_motion) return;
+  const int octaves = params_.motion_octaves;
+  if (octaves == 0) {
+    fit_motion(prev, cur, 1.0, out, H_work);
+    return;
+  }
+  // The motion on the images halved `octaves` times (each cv::pyrDown): pixel u of the small image is
+  // centred on working pixel 2^octaves u, so H_work = D H_small D^-1 with D = diag(2^o, 2^o, 1).
+  auto shrink = [octaves](const cv::Mat& src, cv::Mat& dst) {
+    cv::pyrDown(src, dst);
+    for (int i = 1; i < octaves; ++i) cv::pyrDown(dst, dst);
+  };
+  if (prev_pyramid_in_cur_ && !cur_small_.empty()) {
+    std::swap(prev_small_, cur_small_);
+  } else {
+    shrink(prev, prev_small_);
+  }
+  shrink(cur, cur_small_);
+  const double f = double(1 << octaves);
+  cv::Matx33d H_small;
+  fit_motion(prev_small_, cur_small_, 1.0 / f, out, H_small);
+  const cv::Matx33d D(f, 0, 0, 0, f, 0, 0, 0, 1), D_inv(1.0 / f, 0, 0, 0, 1.0 / f, 0, 0, 0, 1);
+  H_work = D * H_small * D_inv;
+}
+
+// px: image pixels per working pixel (the thresholds are in working pixels).
+void MotionDetector::fit_motion(const cv::Mat& prev, const cv::Mat& cur, double px, MotionDetection& out, cv::Matx33d& H_work) {
+  H_work = cv::Matx33d::eye();
 
   pts_prev_.clear();
-  cv::goodFeaturesToTrack(prev, pts_prev_, params_.max_features, params_.feature_quality, params_.feature_min_distance_px);
+  cv::goodFeaturesToTrack(prev, pts_prev_, params_.max_features, params_.feature_quality, params_.feature_min_distance_px * px);
   if (pts_prev_.size() < 3) return;  // blank scene: plain frame difference
 
   const cv::Size win(params_.lk_window_px, params_.lk_window_px);
@@ -108,7 +135,7 @@ void MotionDetector::estimate_motion(const cv::Mat& prev, const cv::Mat& cur, Mo
   if (prev_pyramid_in_cur_) {
     std::swap(pyr_prev_, pyr_cur_);
   } else {
-    levels = cv::buildOpticalFlowPyramid(prev, pyr_prev_, win, params_.lk_pyramid_levels);
+    levels = cv::buildOpticalFlowPyramid(prev, pyr_prev_, win, std::max(0, params_.lk_pyramid_levels - params_.motion_octaves));
   }
   cv::buildOpticalFlowPyramid(cur, pyr_cur_, win, levels);
   pyramid_built_ = true;
@@ -122,7 +149,7 @@ void MotionDetector::estimate_motion(const cv::Mat& prev, const cv::Mat& cur, Mo
   std::vector<cv::Point2f> p, c;
   p.reserve(pts_prev_.size());
   c.reserve(pts_prev_.size());
-  const double fb2 = params_.fb_max_error_px * params_.fb_max_error_px;
+  const double fb2 = params_.fb_max_error_px * px * params_.fb_max_error_px * px;
   for (std::size_t i = 0; i < pts_prev_.size(); ++i) {
     if (!status_[i] || !status_back_[i]) continue;
     const cv::Point2f d = pts_back_[i] - pts_prev_[i];
@@ -151,7 +178,7 @@ void MotionDetector::estimate_motion(const cv::Mat& prev, const cv::Mat& cur, Mo
 
   std::vector<unsigned char> inlier_mask;
   if (int(p.size()) >= params_.min_homography_inliers) {
-    const cv::Mat H = cv::findHomography(p, c, cv::RANSAC, params_.ransac_threshold_px, inlier_mask, 2000, 0.995);
+    const cv::Mat H = cv::findHomography(p, c, cv::RANSAC, params_.ransac_threshold_px * px, inlier_mask, 2000, 0.995);
     if (!H.empty()) {
       const int inliers = cv::countNonZero(inlier_mask);
       const cv::Matx33d Hm(H);
@@ -164,7 +191,7 @@ void MotionDetector::estimate_motion(const cv::Mat& prev, const cv::Mat& cur, Mo
     }
   }
   {
-    const cv::Mat A = cv::estimateAffinePartial2D(p, c, inlier_mask, cv::RANSAC, params_.ransac_threshold_px);
+    const cv::Mat A = cv::estimateAffinePartial2D(p, c, inlier_mask, cv::RANSAC, params_.ransac_threshold_px * px);
     if (!A.empty()) {
       const int inliers = cv::countNonZero(inlier_mask);
       const cv::Matx23d a(A);
@@ -188,7 +215,7 @@ void MotionDetector::estimate_motion(const cv::Mat& prev, const cv::Mat& cur, Mo
   std::nth_element(dy.begin(), dy.begin() + long(mid), dy.end());
   const double tx = dx[mid], ty = dy[mid];
   int inliers = 0;
-  const double thr2 = params_.ransac_threshold_px * params_.ransac_threshold_px;
+  const double thr2 = params_.ransac_threshold_px * px * params_.ransac_threshold_px * px;
   inlier_mask.assign(p.size(), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double ex = c[i].x - p[i].x - tx, ey = c[i].y - p[i].y - ty;

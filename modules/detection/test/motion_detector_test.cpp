@@ -113,19 +113,50 @@ TEST(MotionDetector, FindsObjectOverRotatedAndTranslatedBackground) {
   expect_object_only(*r, cv::Rect2d(a, scene.object.size()), cv::Rect2d(b, scene.object.size()), scene.object.size().area());
 }
 
-TEST(MotionDetector, ConsecutiveDetectionsGiveWhatAFreshDetectorGives) {
-  // detect() reuses the previous frame's pyramid from its last call; remember() in between drops it.
+TEST(MotionDetector, FindsObjectWithTheMotionEstimatedOnHalvedFrames) {
   Scene scene;
+  MotionDetectorParams p;
+  p.motion_octaves = 1;
+  {
+    MotionDetector det(p);
+    const cv::Point a(300, 200), b(311, 206);
+    ASSERT_TRUE(det.remember(scene.frame(0, 0, 0, a)).ok());
+    auto r = det.detect(scene.frame(0, 7.0, -4.0, b));
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->model, MotionModel::kHomography);
+    EXPECT_NEAR(r->H_cur_prev(0, 2), 7.0, 0.3);  // in working pixels, as with octaves = 0
+    EXPECT_NEAR(r->H_cur_prev(1, 2), -4.0, 0.3);
+    expect_object_only(*r, cv::Rect2d(a, scene.object.size()), cv::Rect2d(b, scene.object.size()), scene.object.size().area());
+  }
+  {
+    MotionDetector det(p);
+    const cv::Point a(420, 120), b(410, 128);
+    ASSERT_TRUE(det.remember(scene.frame(0, 0, 0, a, 3)).ok());
+    auto r = det.detect(scene.frame(2.0, -5.0, 3.0, b, 3));
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->model, MotionModel::kHomography);
+    expect_object_only(*r, cv::Rect2d(a, scene.object.size()), cv::Rect2d(b, scene.object.size()), scene.object.size().area());
+  }
+}
+
+class ConsecutiveDetections : public ::testing::TestWithParam<int> {};
+
+TEST_P(ConsecutiveDetections, GiveWhatAFreshDetectorGives) {
+  // detect() reuses the previous frame's pyramid (and halved frame) from its last call; remember() in
+  // between drops them.
+  Scene scene;
+  MotionDetectorParams params;
+  params.motion_octaves = GetParam();
   const cv::Mat f0 = scene.frame(0, 0, 0, {300, 200}), f1 = scene.frame(0.5, 3.0, -2.0, {306, 203});
   const cv::Mat f2 = scene.frame(1.0, 6.0, -4.0, {312, 206}), f3 = scene.frame(1.5, 9.0, -6.0, {318, 209});
-  MotionDetector chained;
+  MotionDetector chained(params);
   ASSERT_TRUE(chained.detect(f0).ok());
   ASSERT_TRUE(chained.detect(f1).ok());
   auto a2 = chained.detect(f2);
   ASSERT_TRUE(chained.remember(f2).ok());
   auto a3 = chained.detect(f3);
   for (auto [prev, cur, got] : {std::tuple{&f1, &f2, &a2}, std::tuple{&f2, &f3, &a3}}) {
-    MotionDetector fresh;
+    MotionDetector fresh(params);
     ASSERT_TRUE(fresh.remember(*prev).ok());
     auto want = fresh.detect(*cur);
     ASSERT_TRUE(got->ok() && want.ok());
@@ -136,6 +167,8 @@ TEST(MotionDetector, ConsecutiveDetectionsGiveWhatAFreshDetectorGives) {
     for (std::size_t i = 0; i < want->blobs.size(); ++i) EXPECT_EQ((*got)->blobs[i].centroid_px, want->blobs[i].centroid_px);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(MotionDetector, ConsecutiveDetections, ::testing::Values(0, 1));
 
 TEST(MotionDetector, RememberKeepsItsOwnCopyOfTheFrame) {
   // remember() converts lazily; a caller that reuses its frame buffer must not change what it remembered.

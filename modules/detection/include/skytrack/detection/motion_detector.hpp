@@ -45,6 +45,10 @@ struct MotionDetectorParams {
   double feature_min_distance_px = 7.0;    // GFTT minimum corner spacing, working pixels
   int lk_window_px = 21;                   // pyramidal Lucas-Kanade window side, working pixels
   int lk_pyramid_levels = 3;               // Lucas-Kanade pyramid levels above the base
+  // The camera motion (corners, Lucas-Kanade, the model fit) on the working frames halved this many
+  // times; the differencing stays at working resolution. Each octave quarters the corner search and
+  // drops the finest Lucas-Kanade level; the thresholds above stay in working pixels.
+  int motion_octaves = 0;
   double fb_max_error_px = 1.0;            // forward-backward LK disagreement above which a track is dropped
   double ransac_threshold_px = 1.5;        // RANSAC inlier distance, working pixels
   int min_homography_inliers = 24;         // fewer inliers: fall back to a similarity
@@ -68,6 +72,7 @@ struct MotionDetectorParams {
     v.field("feature_min_distance_px", feature_min_distance_px, 1.0, 100.0);
     v.field("lk_window_px", lk_window_px, 5, 101);
     v.field("lk_pyramid_levels", lk_pyramid_levels, 0, 8);
+    v.field("motion_octaves", motion_octaves, 0, 3);
     v.field("fb_max_error_px", fb_max_error_px, 0.01, 100.0);
     v.field("ransac_threshold_px", ransac_threshold_px, 0.1, 50.0);
     v.field("min_homography_inliers", min_homography_inliers, 4, 10000);
@@ -134,6 +139,7 @@ class MotionDetector {
  private:
   Status to_working(const cv::Mat& frame, cv::Mat& grey_out);
   void estimate_motion(const cv::Mat& prev, const cv::Mat& cur, MotionDetection& out, cv::Matx33d& H_work);
+  void fit_motion(const cv::Mat& prev, const cv::Mat& cur, double px, MotionDetection& out, cv::Matx33d& H_work);
 
   MotionDetectorParams params_;
   cv::Mat prev_;            // previous working frame (grey, downscaled)
@@ -142,6 +148,7 @@ class MotionDetector {
   cv::Size prev_full_size_;
   double scale_ = 1.0;      // working pixels per full-resolution pixel
   // Buffers reused across frames.
+  cv::Mat prev_small_, cur_small_;  // prev_ and cur_ halved motion_octaves times
   cv::Mat cur_, grey_, warped_, ones_, valid_, diff_, fg_, labels_, stats_, centroids_;
   std::vector<cv::Point2f> pts_prev_, pts_cur_, pts_back_;
   std::vector<unsigned char> status_, status_back_;
