@@ -12,9 +12,10 @@ skytrack_add_module(NAME vision
   PRIVATE_DEPS opencv_tracking opencv_video
 )
 
-# fHOG's per-pixel square roots vectorise only without errno (their arguments are sums of squares).
+# fHOG's per-pixel square roots vectorise only without errno (their arguments are sums of squares);
+# without FMA contraction its AVX2 and SSE2 versions give the same bits.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/fhog.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+  set_source_files_properties(src/fhog.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 endif()
 
 skytrack_add_test(NAME vision_test

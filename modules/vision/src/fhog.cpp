@@ -30,7 +30,7 @@ Directions make_directions(int orientations) {
 // Contrast-sensitive bin by counting the bin boundaries the gradient's angle has passed: fold the
 // gradient into the upper half plane (remembering the flip: + O bins), then angle > boundary k
 // <=> cross(boundary direction k, gradient) > 0. Branch-free, so the compiler vectorises it.
-inline int boundary_bin(float dx, float dy, const float* bc, const float* bs, int orientations) {
+[[gnu::always_inline]] inline int boundary_bin(float dx, float dy, const float* bc, const float* bs, int orientations) {
   const bool flip = dy < 0.0f || (dy == 0.0f && dx < 0.0f);
   const float fx = flip ? -dx : dx, fy = flip ? -dy : dy;
   int passed = 0;
@@ -41,7 +41,7 @@ inline int boundary_bin(float dx, float dy, const float* bc, const float* bs, in
 
 // Gradient of row y with the strongest channel per pixel; T is uchar or float, C the channel count.
 template <class T, int C>
-void row_gradient(const cv::Mat& img, int y, float* gx, float* gy) {
+[[gnu::always_inline]] inline void row_gradient(const cv::Mat& img, int y, float* gx, float* gy) {
   const int w = img.cols;
   const T* up = img.ptr<T>(std::max(y - 1, 0));
   const T* mid = img.ptr<T>(y);
@@ -99,7 +99,8 @@ namespace {
 // Step 2 for one row, with the orientation count known at compile time (9: KCF's) so that the boundary
 // loop unrolls and the row vectorises; any other count takes the generic loop.
 template <int O>
-void row_bins(const float* gx, const float* gy, float* mag, int* bin, int w, const float* cs, const float* sn, int orientations) {
+[[gnu::always_inline]] inline void row_bins(const float* gx, const float* gy, float* mag, int* bin, int w, const float* cs,
+                                            const float* sn, int orientations) {
   for (int x = 0; x < w; ++x) {
     const float dx = gx[x], dy = gy[x];
     mag[x] = std::sqrt(dx * dx + dy * dy);
@@ -110,8 +111,8 @@ void row_bins(const float* gx, const float* gy, float* mag, int* bin, int w, con
 // Step 5 over all cells (distinct buffers, so that the loops vectorise): a contrast-sensitive channel,
 // adding its truncated values to the four texture channels, and a contrast-insensitive one. `norm`
 // holds the four normalisers of every cell one after the other, as does `tex` the texture sums.
-void sensitive_channel(const float* __restrict h, const float* __restrict norm, float* __restrict out, float* __restrict tex,
-                       std::size_t cells) {
+[[gnu::always_inline]] inline void sensitive_channel(const float* __restrict h, const float* __restrict norm,
+                                                     float* __restrict out, float* __restrict tex, std::size_t cells) {
   const float* __restrict n0 = norm;
   const float* __restrict n1 = norm + cells;
   const float* __restrict n2 = norm + 2 * cells;
@@ -131,8 +132,8 @@ void sensitive_channel(const float* __restrict h, const float* __restrict norm, 
   }
 }
 
-void insensitive_channel(const float* __restrict ha, const float* __restrict hz, const float* __restrict norm, float* __restrict out,
-                         std::size_t cells) {
+[[gnu::always_inline]] inline void insensitive_channel(const float* __restrict ha, const float* __restrict hz,
+                                                       const float* __restrict norm, float* __restrict out, std::size_t cells) {
   const float* __restrict n0 = norm;
   const float* __restrict n1 = norm + cells;
   const float* __restrict n2 = norm + 2 * cells;
@@ -146,7 +147,22 @@ void insensitive_channel(const float* __restrict ha, const float* __restrict hz,
 
 }  // namespace
 
-Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
+#if __has_attribute(target_clones)
+// AVX2 and SSE2 versions of the whole computation, picked once at load time: 1.3-1.4x on a 96x96 BGR
+// patch. The helpers above are always_inline because GCC does not inline a function of another target
+// into a clone (called per row, they ran scalar, at twice the old time). "avx2" and not
+// "arch=x86-64-v3", which would also allow FMA and keep them out for the arch mismatch; the file is
+// compiled without FMA contraction anyway, and the vectorised loops only widen element-wise float
+// operations, so both versions give the same bits. (target_clones takes AVX-512 only as an arch=.)
+#define SKYTRACK_FHOG_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+#endif
+#ifndef SKYTRACK_FHOG_CLONES
+#define SKYTRACK_FHOG_CLONES
+#endif
+
+SKYTRACK_FHOG_CLONES Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
   const int type = image.type();
   if (type != CV_8UC1 && type != CV_8UC3 && type != CV_32FC1)
     return make_error(ErrorCode::kInvalidArgument, "fhog: image must be CV_8UC1, CV_8UC3 or CV_32FC1, got " + cv::typeToString(type));
