@@ -16,6 +16,7 @@ skytrack_add_module(NAME vision
 # without FMA contraction its AVX2 and SSE2 versions give the same bits.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(src/fhog.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
+  set_source_files_properties(src/scale_filter.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 endif()
 
 skytrack_add_test(NAME vision_test
