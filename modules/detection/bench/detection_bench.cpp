@@ -3,7 +3,9 @@
 // BM_ForegroundComponents/{0,1}: a 640x360 foreground mask like the detector's on the default
 // scenario's lost frames (a few small blobs, a few hundred pixels), labelled by
 // detail::foreground_components (0) or by cv::connectedComponentsWithStats on the whole mask (1,
-// the peer). BM_Detect: one detect() on a pair of 640x360 textured frames with a moving square.
+// the peer). BM_GoodFeatures/{0,1}: kcf-onboard's 200 corners on a 640x360 texture by
+// detail::good_features (0) or cv::goodFeaturesToTrack (1, the peer; the same corners). BM_Detect: one
+// detect() on a pair of 640x360 textured frames with a moving square.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "../src/components.hpp"
+#include "../src/corners.hpp"
 #include "skytrack/core/random.hpp"
 #include "skytrack/detection/motion_detector.hpp"
 
@@ -48,15 +51,40 @@ void BM_ForegroundComponents(benchmark::State& state) {
 }
 BENCHMARK(BM_ForegroundComponents)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-void BM_Detect(benchmark::State& state) {
-  cv::setNumThreads(1);
+cv::Mat ground_texture(double blur_px) {
   skytrack::Rng rng(5, "bench frames");
   cv::Mat noise(400, 700, CV_32F);
   for (int y = 0; y < noise.rows; ++y)
     for (int x = 0; x < noise.cols; ++x) noise.at<float>(y, x) = float(rng.normal());
-  cv::GaussianBlur(noise, noise, cv::Size(), 2.0);
+  cv::GaussianBlur(noise, noise, cv::Size(), blur_px);
   cv::Mat ground;
   cv::normalize(noise, ground, 0, 255, cv::NORM_MINMAX, CV_8U);
+  return ground;
+}
+
+void BM_GoodFeatures(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const cv::Mat grey = ground_texture(2.0)(cv::Rect(10, 10, 640, 360)).clone();
+  std::vector<cv::Point2f> corners;
+  cv::Mat eig;
+  std::vector<std::pair<float, int32_t>> cand;
+  std::vector<std::vector<cv::Point2f>> grid;
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      skytrack::detection::detail::good_features(grey, 200, 0.005, 7.0, corners, {&eig, &cand, &grid});
+    } else {
+      cv::goodFeaturesToTrack(grey, corners, 200, 0.005, 7.0);
+    }
+    benchmark::DoNotOptimize(corners.data());
+  }
+  state.counters["corners"] = double(corners.size());
+  state.SetLabel(state.range(0) == 0 ? "skytrack partial sort" : "OpenCV goodFeaturesToTrack (peer)");
+}
+BENCHMARK(BM_GoodFeatures)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_Detect(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const cv::Mat ground = ground_texture(2.0);
   cv::Mat a, b;
   cv::cvtColor(ground(cv::Rect(10, 10, 640, 360)), a, cv::COLOR_GRAY2BGR);
   cv::cvtColor(ground(cv::Rect(12, 11, 640, 360)), b, cv::COLOR_GRAY2BGR);  // the camera moved

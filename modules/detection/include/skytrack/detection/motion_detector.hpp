@@ -31,6 +31,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "skytrack/core/result.hpp"
@@ -151,6 +153,9 @@ class MotionDetector {
   cv::Mat prev_small_, cur_small_;  // prev_ and cur_ halved motion_octaves times
   cv::Mat cur_, grey_, warped_, ones_, valid_, diff_, fg_, labels_, stats_, centroids_;
   std::vector<cv::Point2f> pts_prev_, pts_cur_, pts_back_;
+  cv::Mat eig_;  // the corner search's
+  std::vector<std::pair<float, int32_t>> corner_candidates_;
+  std::vector<std::vector<cv::Point2f>> corner_grid_;
   std::vector<unsigned char> status_, status_back_;
   std::vector<float> err_;
   std::vector<cv::Mat> pyr_prev_, pyr_cur_;
