@@ -189,7 +189,16 @@ void KcfTracker::extract(const cv::Mat& frame, cv::Point2d centre, double scale,
   spectra.create(channels_ * cells_.height, cells_.width, CV_32FC2);
   if (channels_ > H) colour_features(patch_);
   for (int c = 0; c < channels_; ++c) {
-    cv::multiply(c < H ? Fhog::plane(hog_, c, cells_) : colour_planes_[std::size_t(c - H)], hann_, windowed_);
+    // The cosine window: a product per value, as cv::multiply computes it, without its per-call set-up
+    // (34 calls a window).
+    const cv::Mat src = c < H ? Fhog::plane(hog_, c, cells_) : colour_planes_[std::size_t(c - H)];
+    windowed_.create(cells_, CV_32F);
+    for (int r = 0; r < cells_.height; ++r) {
+      const float* a = src.ptr<float>(r);
+      const float* w = hann_.ptr<float>(r);
+      float* o = windowed_.ptr<float>(r);
+      for (int x = 0; x < cells_.width; ++x) o[x] = a[x] * w[x];
+    }
     cv::Mat dst = spectra.rowRange(c * cells_.height, (c + 1) * cells_.height);
     fft::forward(windowed_, dst);
   }
