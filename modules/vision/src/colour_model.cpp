@@ -47,7 +47,7 @@ void ColourModel::histogram(const cv::Mat& image, const cv::Rect& region, std::v
   double n = 0.0;
   for (int y = region.y; y < region.y + region.height; y += step)
     for (int x = region.x; x < region.x + region.width; x += step) {
-      out[std::size_t(bin(image, x, y))] += 1.0;
+      out[std::size_t(colour_bin(image, x, y))] += 1.0;
       n += 1.0;
     }
   if (n > 0.0)
