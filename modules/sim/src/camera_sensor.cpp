@@ -118,10 +118,9 @@ __attribute__((target("avx2"))) void blur_row_avx2(const uint8_t* const* src, co
 
 }  // namespace
 
-void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out, Path path) {
-  CV_Assert(in.depth() == CV_8U && kernel.type() == CV_32F && kernel.rows % 2 == 1 && kernel.cols % 2 == 1);
-  CV_Assert(in.data != out.data);
-  const int ax = kernel.cols / 2, ay = kernel.rows / 2, cn = in.channels();
+void MotionBlurFilter::set_taps(const cv::Mat& kernel) {
+  CV_Assert(kernel.type() == CV_32F && kernel.rows % 2 == 1 && kernel.cols % 2 == 1);
+  const int ax = kernel.cols / 2, ay = kernel.rows / 2;
   // Taps in 1/65536; the rounding error goes to the largest so that they sum to exactly 65536.
   taps_.clear();
   int64_t sum = 0;
@@ -136,17 +135,51 @@ void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& 
     }
   CV_Assert(!taps_.empty());
   taps_[largest].w = static_cast<uint32_t>(static_cast<int64_t>(taps_[largest].w) + (65536 - sum));
-  cv::copyMakeBorder(in, padded_, ay, ay, ax, ax, cv::BORDER_REPLICATE);
+}
+
+void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out, Path path) {
+  CV_Assert(in.depth() == CV_8U);
+  CV_Assert(in.data != out.data);
+  set_taps(kernel);
+  cv::copyMakeBorder(in, padded_, kernel.rows / 2, kernel.rows / 2, kernel.cols / 2, kernel.cols / 2, cv::BORDER_REPLICATE);
+  run(in.size(), in.channels(), kernel, out, path);
+}
+
+void MotionBlurFilter::apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv::Mat& bgr_out, Path path) {
+  CV_Assert(rgba.type() == CV_8UC4);
+  CV_Assert(rgba.data != bgr_out.data);
+  set_taps(kernel);
+  const int ax = kernel.cols / 2, ay = kernel.rows / 2, W = rgba.cols, H = rgba.rows;
+  // The conversion straight into the padded buffer's interior, then its borders replicated as
+  // copyMakeBorder(BORDER_REPLICATE) makes them: padded(y, x) = bgr(clamp(y - ay), clamp(x - ax)).
+  padded_.create(H + 2 * ay, W + 2 * ax, CV_8UC3);
+  cv::Mat inner = padded_(cv::Rect(ax, ay, W, H));
+  const uchar* before = inner.data;
+  cv::cvtColor(rgba, inner, cv::COLOR_RGBA2BGR);
+  CV_Assert(inner.data == before);  // written in place, not reallocated
+  for (int y = ay; y < ay + H; ++y) {
+    uint8_t* row = padded_.ptr<uint8_t>(y);
+    for (int x = 0; x < ax; ++x) std::memcpy(row + 3 * x, row + 3 * ax, 3);
+    for (int x = ax + W; x < W + 2 * ax; ++x) std::memcpy(row + 3 * x, row + 3 * (ax + W - 1), 3);
+  }
+  for (int y = 0; y < ay; ++y) padded_.row(ay).copyTo(padded_.row(y));
+  for (int y = ay + H; y < H + 2 * ay; ++y) padded_.row(ay + H - 1).copyTo(padded_.row(y));
+  run(rgba.size(), 3, kernel, bgr_out, path);
+}
+
+void MotionBlurFilter::run(cv::Size size, int cn, const cv::Mat& kernel, cv::Mat& out, Path path) {
+  const int ax = kernel.cols / 2, ay = kernel.rows / 2;
+  const int type = CV_MAKETYPE(CV_8U, cn);
   if (taps_.size() == 1) {  // all the weight on one tap: a shift
-    padded_(cv::Rect(ax + taps_[0].dx, ay + taps_[0].dy, in.cols, in.rows)).copyTo(out);
+    padded_(cv::Rect(ax + taps_[0].dx, ay + taps_[0].dy, size.width, size.height)).copyTo(out);
     return;
   }
   // Each of the n taps (weights now < 65536) truncates at most 1/256 DN, so the sum of the shares is
   // within n/256 DN below the exact one: half of that is added back with the rounding. The accumulator
   // stays below 255 * 256 + 128 + 127 < 65536, and a flat image stays flat for n <= 256 taps.
   const auto init = static_cast<uint16_t>(128 + std::min<std::size_t>(taps_.size() / 2, 127));
-  out.create(in.size(), in.type());
-  const int n = in.cols * cn;
+  out.create(size, type);
+  const int n = size.width * cn;
 #if defined(SKYTRACK_BLUR_AVX2)
   static const bool avx2 = __builtin_cpu_supports("avx2");
   if (avx2 && path == Path::kBest) {
@@ -155,7 +188,7 @@ void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& 
     src.resize(taps_.size());
     w.resize(taps_.size());
     for (std::size_t t = 0; t < taps_.size(); ++t) w[t] = static_cast<uint16_t>(taps_[t].w);
-    for (int y = 0; y < in.rows; ++y) {
+    for (int y = 0; y < size.height; ++y) {
       for (std::size_t t = 0; t < taps_.size(); ++t)
         src[t] = padded_.ptr<uint8_t>(y + ay + taps_[t].dy) + static_cast<std::ptrdiff_t>(ax + taps_[t].dx) * cn;
       blur_row_avx2(src.data(), w.data(), taps_.size(), init, out.ptr<uint8_t>(y), n);
@@ -164,7 +197,7 @@ void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& 
   }
 #endif
   acc_.assign(static_cast<std::size_t>(n), init);
-  for (int y = 0; y < in.rows; ++y) {
+  for (int y = 0; y < size.height; ++y) {
     for (const Tap& t : taps_)
       accumulate_tap(padded_.ptr<uint8_t>(y + ay + t.dy) + static_cast<std::ptrdiff_t>(ax + t.dx) * cn,
                      static_cast<uint16_t>(t.w), acc_.data(), n);

@@ -298,8 +298,9 @@ Status Simulator::render_frame(int64_t t_ns, const Pose3& T_world_cam, const Tar
     const Stopwatch sr;
     if (auto st = render_raw(T_world_cam, target, t, roi, rgba, &cov); !st) return st;
     raster_s = sr.elapsed_s();
-    // The effects run on BGR, the camera's format: alpha would be a quarter of the blur's work.
-    cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+    // The effects run on BGR, the camera's format: alpha would be a quarter of the blur's work. With a
+    // blur, the conversion goes straight into the blur's padded input.
+    bool converted = false;
     if (mb.mode == MotionBlurMode::kKernel && exposure_ns > 0) {
       // Image motion of the ground point at the image centre over the exposure.
       const Pose3 T_start = camera_pose_at(t_ns - exposure_ns);
@@ -313,11 +314,12 @@ Status Simulator::render_frame(int64_t t_ns, const Pose3& T_world_cam, const Tar
         const Vec2 disp = Vec2(k.cx_px, k.cy_px) - start;
         const cv::Mat kernel = motion_blur_kernel(disp);
         if (kernel.total() > 1) {
-          blur_.apply(bgr, kernel, scratch_blur_);
-          std::swap(bgr, scratch_blur_);
+          blur_.apply_rgba(rgba, kernel, bgr);
+          converted = true;
         }
       }
     }
+    if (!converted) cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
   }
   if (distorted_) {
     cv::remap(bgr, scratch_blur_, remap1_, remap2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);

@@ -121,6 +121,26 @@ TEST(MotionBlur, VectorAndPortablePathsGiveTheSameBytes) {
   EXPECT_EQ(compared, 48);
 }
 
+// Blurring RGBA with the conversion written into the padded buffer gives the bytes of converting to
+// BGR first, then blurring: both paths, shifts (one tap) and long kernels, widths around the 32-byte step.
+TEST(MotionBlur, FromRgbaGivesTheBytesOfConvertingFirst) {
+  MotionBlurFilter direct, two_step;
+  for (const int width : {1, 5, 43, 640})
+    for (const Vec2& d : {Vec2(0.8, 0.1), Vec2(0.6, 0.0), Vec2(-2.5, 1.5), Vec2(0.3, -7.0), Vec2(12.0, 5.0)})
+      for (const auto path : {MotionBlurFilter::Path::kBest, MotionBlurFilter::Path::kPortable}) {
+        cv::Mat rgba(19, width, CV_8UC4);
+        cv::randu(rgba, 0, 256);
+        const cv::Mat k = motion_blur_kernel(d);
+        cv::Mat bgr, want, got;
+        cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+        two_step.apply(bgr, k, want, path);
+        direct.apply_rgba(rgba, k, got, path);
+        ASSERT_EQ(got.type(), CV_8UC3);
+        ASSERT_EQ(got.size(), want.size());
+        EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << width << " " << d.transpose();
+      }
+}
+
 TEST(FrameLink, DropsInBurstsWithTheConfiguredRate) {
   FrameFaultParams p;
   p.drop_probability = 0.1;

@@ -106,8 +106,13 @@ class MotionBlurFilter {
   // `path`: the fastest code this CPU runs (AVX2), or the portable loop (the same bytes; a test compares them).
   enum class Path { kBest, kPortable };
   void apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out, Path path = Path::kBest);
+  // apply() of cvtColor(rgba, COLOR_RGBA2BGR), the same bytes, with the conversion written straight
+  // into the padded buffer (one pass over the frame less than converting, then padding).
+  void apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv::Mat& bgr_out, Path path = Path::kBest);
 
  private:
+  void set_taps(const cv::Mat& kernel);
+  void run(cv::Size size, int channels, const cv::Mat& kernel, cv::Mat& out, Path path);
   struct Tap {
     int dx, dy;   // offset of the source pixel from the output pixel
     uint32_t w;   // weight * 65536
