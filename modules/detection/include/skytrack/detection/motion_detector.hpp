@@ -18,7 +18,8 @@
 //      still too few -> the median feature displacement (pure translation); too few features, or
 //      features bunched in one part of the image (they may all sit on the moving object, whose motion
 //      must not be compensated), as over blank sky or a uniform thermal background -> identity, i.e.
-//      the paper's plain frame difference.
+//      the paper's plain frame difference. (With motion_octaves > 0 this step runs on the working
+//      frames halved that many times, the model scaled back.)
 //   3. The previous frame is warped onto the current one; |current - warped previous| is computed where
 //      the warp has valid pixels, blurred, thresholded and cleaned by a morphological closing.
 //   4. Connected components become blobs (centroid, bounding box, area) in full-resolution pixels,
