@@ -10,6 +10,8 @@
 #include <immintrin.h>
 #endif
 
+#include "skytrack/core/clones.hpp"
+
 namespace skytrack::sim {
 
 namespace {
@@ -63,25 +65,15 @@ cv::Mat motion_blur_kernel(const Vec2& displacement_px) {
 
 namespace {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
-// AVX-512 / AVX2 / SSE2 versions of the loops below, picked once at load time.
-#define SKYTRACK_SIM_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-#endif
-#ifndef SKYTRACK_SIM_CLONES
-#define SKYTRACK_SIM_CLONES
-#endif
-
 // acc[i] += (src[i] * w) >> 8: the tap's share in 1/256 DN, truncated (pmulhuw on the byte shifted up by
 // 8 bits), so that 16-bit lanes hold the sum.
-SKYTRACK_SIM_CLONES void accumulate_tap(const uint8_t* __restrict src, uint16_t w, uint16_t* __restrict acc, int n) {
+SKYTRACK_CLONES_X86_64_LEVELS void accumulate_tap(const uint8_t* __restrict src, uint16_t w, uint16_t* __restrict acc, int n) {
   for (int i = 0; i < n; ++i)
     acc[i] = static_cast<uint16_t>(acc[i] + ((static_cast<uint32_t>(src[i]) << 8) * w >> 16));
 }
 
 // out[i] = acc[i] / 256, then acc[i] = the rounding constant for the next row.
-SKYTRACK_SIM_CLONES void narrow_row(uint16_t* __restrict acc, uint8_t* __restrict out, int n, uint16_t init) {
+SKYTRACK_CLONES_X86_64_LEVELS void narrow_row(uint16_t* __restrict acc, uint8_t* __restrict out, int n, uint16_t init) {
   for (int i = 0; i < n; ++i) {
     out[i] = static_cast<uint8_t>(acc[i] >> 8);
     acc[i] = init;
@@ -262,7 +254,7 @@ inline uint8_t noise_value(uint8_t in, int8_t z, float gain, float var0, float v
 
 // A plain loop: GCC's vectoriser widens the bytes, converts, takes the square roots and narrows again
 // for each instruction set (16 bytes at a time with AVX-512, 8 with AVX2 and SSE2).
-SKYTRACK_SIM_CLONES void noise_row(const NoiseRow& r) {
+SKYTRACK_CLONES_X86_64_LEVELS void noise_row(const NoiseRow& r) {
   const uint8_t* __restrict in = r.in;
   const int8_t* __restrict z = r.z;
   uint8_t* __restrict out = r.out;

@@ -11,6 +11,8 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+
+#include "skytrack/core/clones.hpp"
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #endif
@@ -159,19 +161,9 @@ struct RowJob {
   const uint32_t* row;  // the row's RGBA pixels: groups of eight that objects cover wholly are skipped
 };
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
-// AVX-512 / AVX2 / SSE2 versions, picked once at load time.
-#define SKYTRACK_GROUND_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-#endif
-#ifndef SKYTRACK_GROUND_CLONES
-#define SKYTRACK_GROUND_CLONES
-#endif
-
 // Eight pixels at a time (GCC/Clang vector extensions): ground point, mip level, wrapped fixed-point
 // texel position (idx = -1 where the ray misses the ground quad), and the detail texel.
-SKYTRACK_GROUND_CLONES void coordinate_row(const RowJob& j) {
+SKYTRACK_CLONES_X86_64_LEVELS void coordinate_row(const RowJob& j) {
   int32_t* __restrict idx = j.idx;
   int32_t* __restrict fxy = j.fxy;
   int32_t* __restrict didx = j.didx;

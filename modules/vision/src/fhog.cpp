@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "skytrack/core/check.hpp"
+#include "skytrack/core/clones.hpp"
 
 namespace skytrack::vision {
 namespace {
@@ -147,22 +148,13 @@ template <int O>
 
 }  // namespace
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
 // AVX2 and SSE2 versions of the whole computation, picked once at load time: 1.3-1.4x on a 96x96 BGR
 // patch. The helpers above are always_inline because GCC does not inline a function of another target
 // into a clone (called per row, they ran scalar, at twice the old time). "avx2" and not
 // "arch=x86-64-v3", which would also allow FMA and keep them out for the arch mismatch; the file is
 // compiled without FMA contraction anyway, and the vectorised loops only widen element-wise float
 // operations, so both versions give the same bits. (target_clones takes AVX-512 only as an arch=.)
-#define SKYTRACK_FHOG_CLONES __attribute__((target_clones("avx2", "default")))
-#endif
-#endif
-#ifndef SKYTRACK_FHOG_CLONES
-#define SKYTRACK_FHOG_CLONES
-#endif
-
-SKYTRACK_FHOG_CLONES Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
+SKYTRACK_CLONES_AVX2 Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
   const int type = image.type();
   if (type != CV_8UC1 && type != CV_8UC3 && type != CV_32FC1)
     return make_error(ErrorCode::kInvalidArgument, "fhog: image must be CV_8UC1, CV_8UC3 or CV_32FC1, got " + cv::typeToString(type));

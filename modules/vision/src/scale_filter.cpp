@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "skytrack/core/check.hpp"
+#include "skytrack/core/clones.hpp"
 #include "skytrack/vision/fft.hpp"
 
 namespace skytrack::vision {
@@ -114,17 +115,8 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
 
 // The DFT along the scale axis of every feature (column), directly: S is small and odd (17), where
 // cv::dft on d rows of S values cost 136 us a call (16 us here). Real input, so X[S - k] = conj(X[k]).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__has_attribute)
-#if __has_attribute(target_clones)
 // AVX2 and SSE2 versions, picked at load time; the same bits (no FMA: see fhog.cpp).
-#define SKYTRACK_SCALE_CLONES __attribute__((target_clones("avx2", "default")))
-#endif
-#endif
-#ifndef SKYTRACK_SCALE_CLONES
-#define SKYTRACK_SCALE_CLONES
-#endif
-
-SKYTRACK_SCALE_CLONES void ScaleFilter::transform_scales() {
+SKYTRACK_CLONES_AVX2 void ScaleFilter::transform_scales() {
   const int S = features_.rows, d = features_.cols;
   spectra_.create(S, d, CV_32FC2);
   re_.assign(std::size_t(d), 0.0f);
