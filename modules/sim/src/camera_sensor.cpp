@@ -112,7 +112,7 @@ __attribute__((target("avx2"))) void blur_row_avx2(const uint8_t* const* src, co
 
 void MotionBlurFilter::set_taps(const cv::Mat& kernel) {
   CV_Assert(kernel.type() == CV_32F && kernel.rows % 2 == 1 && kernel.cols % 2 == 1);
-  const int ax = kernel.cols / 2, ay = kernel.rows / 2;
+  const int ax = ax_ = kernel.cols / 2, ay = ay_ = kernel.rows / 2;
   // Taps in 1/65536; the rounding error goes to the largest so that they sum to exactly 65536.
   taps_.clear();
   int64_t sum = 0;
@@ -133,15 +133,15 @@ void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& 
   CV_Assert(in.depth() == CV_8U);
   CV_Assert(in.data != out.data);
   set_taps(kernel);
-  cv::copyMakeBorder(in, padded_, kernel.rows / 2, kernel.rows / 2, kernel.cols / 2, kernel.cols / 2, cv::BORDER_REPLICATE);
-  run(in.size(), in.channels(), kernel, out, path);
+  cv::copyMakeBorder(in, padded_, ay_, ay_, ax_, ax_, cv::BORDER_REPLICATE);
+  run(in.size(), in.channels(), out, path);
 }
 
 void MotionBlurFilter::apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv::Mat& bgr_out, Path path) {
   CV_Assert(rgba.type() == CV_8UC4);
   CV_Assert(rgba.data != bgr_out.data);
   set_taps(kernel);
-  const int ax = kernel.cols / 2, ay = kernel.rows / 2, W = rgba.cols, H = rgba.rows;
+  const int ax = ax_, ay = ay_, W = rgba.cols, H = rgba.rows;
   // The conversion straight into the padded buffer's interior, then its borders replicated as
   // copyMakeBorder(BORDER_REPLICATE) makes them: padded(y, x) = bgr(clamp(y - ay), clamp(x - ax)).
   padded_.create(H + 2 * ay, W + 2 * ax, CV_8UC3);
@@ -156,11 +156,11 @@ void MotionBlurFilter::apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv
   }
   for (int y = 0; y < ay; ++y) padded_.row(ay).copyTo(padded_.row(y));
   for (int y = ay + H; y < H + 2 * ay; ++y) padded_.row(ay + H - 1).copyTo(padded_.row(y));
-  run(rgba.size(), 3, kernel, bgr_out, path);
+  run(rgba.size(), 3, bgr_out, path);
 }
 
-void MotionBlurFilter::run(cv::Size size, int cn, const cv::Mat& kernel, cv::Mat& out, Path path) {
-  const int ax = kernel.cols / 2, ay = kernel.rows / 2;
+void MotionBlurFilter::run(cv::Size size, int cn, cv::Mat& out, Path path) {
+  const int ax = ax_, ay = ay_;
   const int type = CV_MAKETYPE(CV_8U, cn);
   if (taps_.size() == 1) {  // all the weight on one tap: a shift
     padded_(cv::Rect(ax + taps_[0].dx, ay + taps_[0].dy, size.width, size.height)).copyTo(out);

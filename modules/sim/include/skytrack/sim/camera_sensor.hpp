@@ -111,13 +111,14 @@ class MotionBlurFilter {
   void apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv::Mat& bgr_out, Path path = Path::kBest);
 
  private:
-  void set_taps(const cv::Mat& kernel);
-  void run(cv::Size size, int channels, const cv::Mat& kernel, cv::Mat& out, Path path);
+  void set_taps(const cv::Mat& kernel);  // taps_ and the padding ax_, ay_ of a kernel
+  void run(cv::Size size, int channels, cv::Mat& out, Path path);  // the blur of padded_
   struct Tap {
     int dx, dy;   // offset of the source pixel from the output pixel
     uint32_t w;   // weight * 65536
   };
   std::vector<Tap> taps_;
+  int ax_ = 0, ay_ = 0;  // padding: the kernel's half width and height
   std::vector<uint16_t> acc_;  // one row, in 1/256 DN
   std::vector<const uint8_t*> tap_rows_;  // per tap, its source row (the AVX2 path)
   std::vector<uint16_t> tap_weights_;
