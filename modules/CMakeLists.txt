@@ -1,7 +1,8 @@
 # One folder and target per module. Dependencies point one way:
 #   core <- io, detection <- vision <- tinydrone <- eval
 #   core <- estimation <- control <- sim
-#   vision, estimation, control <- pipeline (and its closed_loop adapter, with sim) <- apps
+#   vision, estimation, control <- pipeline <- onboard (the runner; io for videos)
+#   onboard, sim <- closed_loop (the simulator adapters) <- apps
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(detection)
@@ -12,3 +13,4 @@ add_subdirectory(estimation)
 add_subdirectory(control)
 add_subdirectory(sim)
 add_subdirectory(pipeline)
+add_subdirectory(onboard)

@@ -509,12 +509,16 @@ int run_sim(const SimOptions& o) {
     const uint64_t seed = first_seed + static_cast<uint64_t>(i);
     const fs::path dir = o.runs == 1 ? fs::path(o.output) : fs::path(o.output) / ("seed_" + std::to_string(seed));
     fs::create_directories(dir, ec);
-    Result<std::unique_ptr<vision::Tracker>> tracker =
-        truth_tracker ? Result<std::unique_ptr<vision::Tracker>>(std::make_unique<closed_loop::TruthTracker>())
-                      : registry.create(o.tracker, tracker_params);
-    if (!tracker) {
-      std::cerr << "skytrack sim: --tracker " << o.tracker << ": " << tracker.error().message << "\n";
-      return kExitUsage;
+    closed_loop::TrackerChoice tracker;
+    if (truth_tracker) {
+      tracker = closed_loop::TrackerChoice::truth();
+    } else {
+      auto made = registry.create(o.tracker, tracker_params);
+      if (!made) {
+        std::cerr << "skytrack sim: --tracker " << o.tracker << ": " << made.error().message << "\n";
+        return kExitUsage;
+      }
+      tracker = closed_loop::TrackerChoice::of(std::move(*made));
     }
     // The onboard video: first run only unless --video-all.
     std::optional<io::VideoWriter> video;
@@ -543,7 +547,7 @@ int run_sim(const SimOptions& o) {
     }
     hooks.on_progress = [&](double t, double d) { progress.update(t, d); };
     progress.start_run(i, seed);
-    auto result = closed_loop::run_closed_loop(*sc, seed, params, std::move(*tracker), hooks);
+    auto result = closed_loop::run_closed_loop(*sc, seed, params, tracker, hooks);
     progress.end_run();
     if (video) video->close();
     if (!result) {

@@ -3,7 +3,8 @@ skytrack_add_module(NAME closed_loop
   SOURCES
     src/metrics.cpp
     src/closed_loop.cpp
-  PUBLIC_DEPS skytrack::pipeline skytrack::sim opencv_core
+    src/lockstep.cpp
+  PUBLIC_DEPS skytrack::pipeline skytrack::onboard skytrack::sim opencv_core
 )
 
 skytrack_add_test(NAME closed_loop_metrics_test

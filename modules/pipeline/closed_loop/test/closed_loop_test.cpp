@@ -139,13 +139,13 @@ TEST(ClosedLoop, AFullOcclusionIsBridgedAndTheTargetReacquired) {
 TEST(ClosedLoop, TheTruthTrackerRunsTheControlLoopWithoutImages) {
   sim::Scenario sc = short_default(30.0);
   sc.camera.render = false;
-  auto r = run_closed_loop(sc, 2, ClosedLoopParams{}, std::make_unique<TruthTracker>());
+  auto r = run_closed_loop(sc, 2, ClosedLoopParams{}, TrackerChoice::truth());
   ASSERT_TRUE(r.ok()) << r.error().describe();
   EXPECT_GE(r->metrics.target_in_view_fraction, 0.98);
   EXPECT_GE(r->metrics.frames_tracked_fraction, 0.98);
   EXPECT_LT(r->metrics.target_position_rmse_m, 2.0);
   EXPECT_EQ(r->sim_stats.frames_rendered, 0);
-  auto again = run_closed_loop(sc, 2, ClosedLoopParams{}, std::make_unique<TruthTracker>());
+  auto again = run_closed_loop(sc, 2, ClosedLoopParams{}, TrackerChoice::truth());
   ASSERT_TRUE(again.ok());
   ASSERT_EQ(r->control.size(), again->control.size());
   for (std::size_t i = 0; i < r->control.size(); ++i)
