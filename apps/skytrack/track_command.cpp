@@ -25,6 +25,7 @@
 
 #include "commands.hpp"
 #include "overlay.hpp"
+#include "track_pipeline.hpp"
 #include "skytrack/core/logging.hpp"
 #include "skytrack/core/params.hpp"
 #include "skytrack/core/time.hpp"
@@ -63,6 +64,11 @@ struct TrackOptions {
   bool no_video = false;
   bool show = false;
   bool quiet = false;
+  bool pipeline = false;       // the whole onboard pipeline, not the tracker alone
+  std::string pipeline_config; // YAML PipelineParams for --pipeline
+  double altitude_m = 5.0;     // --pipeline: the camera's height above the ground
+  double camera_pitch_deg = -45.0;
+  double hfov_deg = 60.0;
 };
 
 volatile std::sig_atomic_t g_stop_signal = 0;
@@ -300,6 +306,28 @@ int run_track(TrackOptions opt) {
   fs::create_directories(out_dir, ec);
   if (!fs::is_directory(out_dir))
     return fail("--output: cannot create directory " + out_dir.string() + (ec ? ": " + ec.message() : ""));
+  if (opt.pipeline) {
+    if (opt.select) return fail("--select is not available with --pipeline yet; pass --roi or --groundtruth", kExitUsage);
+    PipelineTrackInputs in;
+    in.source = std::move(source);
+    in.tracker = std::move(tracker);
+    in.tracker_name = opt.tracker;
+    in.roi_px = *roi;
+    in.start_frame = opt.start_frame;
+    in.max_frames = opt.max_frames;
+    in.out_dir = out_dir;
+    in.groundtruth = groundtruth;
+    in.groundtruth_file = opt.groundtruth;
+    in.pipeline_config = opt.pipeline_config;
+    in.altitude_m = opt.altitude_m;
+    in.camera_pitch_deg = opt.camera_pitch_deg;
+    in.hfov_deg = opt.hfov_deg;
+    in.fps = opt.folder_fps;
+    if (in.source->fps()) in.fps = *in.source->fps();
+    in.no_video = opt.no_video;
+    in.quiet = opt.quiet;
+    return run_track_pipeline(std::move(in));
+  }
   const fs::path csv_path = out_dir / "track.csv";
   std::ofstream csv(csv_path, std::ios::trunc);
   if (!csv) return fail("--output: cannot write " + csv_path.string() + " (directory not writable?)");
@@ -580,6 +608,20 @@ void add_track_command(CLI::App& app, CommandRun& run) {
   cmd->add_flag("--no-video", opt->no_video, "Write no annotated video (CSV and summary only)");
   cmd->add_flag("--show", opt->show, "Show the annotated frames live (needs a display; q or Esc stops)");
   cmd->add_flag("-q,--quiet", opt->quiet, "No progress on stderr");
+  cmd->add_flag("--pipeline", opt->pipeline,
+                "Run the whole onboard pipeline (tracker, geolocation, IMM-EKF, gimbal and following outputs) with no "
+                "vehicle; also writes pipeline_frames.csv and pipeline_control.csv");
+  cmd->add_option("--pipeline-config", opt->pipeline_config, "--pipeline: YAML of pipeline parameters")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--altitude", opt->altitude_m, "--pipeline: the camera's height above the ground, m")
+      ->check(CLI::Range(0.1, 1e4))
+      ->capture_default_str();
+  cmd->add_option("--camera-pitch", opt->camera_pitch_deg, "--pipeline: the camera's tilt, deg (-90: straight down)")
+      ->check(CLI::Range(-90.0, 30.0))
+      ->capture_default_str();
+  cmd->add_option("--hfov", opt->hfov_deg, "--pipeline: the camera's horizontal field of view, deg")
+      ->check(CLI::Range(1.0, 179.0))
+      ->capture_default_str();
   cmd->footer(
       "With no --input, tracks the drone in the built-in CC0 Halmstad clip\n"
       "(" + std::string(kFixtureDir) + ") from its ground-truth box, and scores the run against it.\n"

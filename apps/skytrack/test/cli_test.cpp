@@ -216,6 +216,36 @@ TEST_F(Cli, ImageFolderWithACorruptFrameContinues) {
   EXPECT_EQ(count_video_frames(dir_ / "o/track.mp4"), 12);
 }
 
+TEST_F(Cli, PipelineRunsTheWholeOnboardPipelineOnAVideo) {
+  // The same runner that flies the simulator, with a fixed camera 5 m up looking 45 degrees down.
+  const fs::path folder = make_image_folder(12);
+  std::ofstream(folder / "f005.jpg", std::ios::trunc) << "this is not a JPEG";
+  const auto r = run("track -q --pipeline -i " + quote(folder.string()) + " --groundtruth " + quote(kFixtureGt.string()) +
+                     " -t " + kFastTracker + " --altitude 5 --camera-pitch -45 -o " + out("o"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_CONTAINS(r.err, "f005.jpg");
+  const auto track = read_lines(dir_ / "o/track.csv");
+  ASSERT_EQ(track.size(), 13u);  // header + 12 frames, the corrupt one a lost row
+  EXPECT_EQ(track[0], kHeader);
+  EXPECT_EQ(split(track[6], ',')[0], "5");
+  EXPECT_EQ(split(track[6], ',')[7], "lost");
+  const auto frames = read_lines(dir_ / "o/pipeline_frames.csv");
+  ASSERT_EQ(frames.size(), 12u);  // header + 11 decoded frames
+  EXPECT_CONTAINS(frames[0], "latency_ms");
+  EXPECT_EQ(split(frames[1], ',')[4], "selected");
+  EXPECT_EQ(split(frames[2], ',')[4], "tracking");
+  EXPECT_EQ(split(frames[2], ',')[11], "1");  // located on the ground: measured
+  const auto control = read_lines(dir_ / "o/pipeline_control.csv");
+  EXPECT_GE(control.size(), 12u);  // 30 Hz over 11 / 30 s
+  EXPECT_CONTAINS(control[0], "cmd_yaw_rate_deg_s");
+  const auto j = nlohmann::json::parse(read_text(dir_ / "o/summary.json"));
+  EXPECT_EQ(j["mode"], "pipeline");
+  EXPECT_EQ(j["frames"], 12);
+  EXPECT_EQ(j["corrupt_frames"], nlohmann::json::array({5}));
+  EXPECT_EQ(j["groundtruth"]["frames_scored"], 12);
+  EXPECT_EQ(count_video_frames(dir_ / "o/track.mp4"), 11);
+}
+
 TEST_F(Cli, GroundtruthScoresAnImageFolder) {
   const fs::path folder = make_image_folder(20);
   const auto r = run("track -q -i " + quote(folder.string()) + " --groundtruth " + quote(kFixtureGt.string()) + " -t " +
