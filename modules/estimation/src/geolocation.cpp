@@ -98,6 +98,15 @@ Result<RelativeTarget> locate_target(const PinholeCamera& camera, const Geolocat
   return out;
 }
 
+std::optional<Vec2> project_relative_point(const PinholeCamera& camera, const GeolocationInput& in,
+                                           const Vec3& p_world_rel_m) {
+  // locate_target puts the camera at R_level_body * p_body_cam_m in the level frame, i.e. at
+  // R_world_body * p_body_cam_m in world axes, and turns the ray by R_world_body * R_body_cam.
+  const Vec3 p_world_cam_rel = in.R_world_body * in.p_body_cam_m;
+  const Vec3 dir_cam = R_body_cam(in.gimbal).transpose() * (in.R_world_body.transpose() * (p_world_rel_m - p_world_cam_rel));
+  return camera.project(dir_cam);
+}
+
 std::optional<Vec3> intersect_ground_plane(const PinholeCamera& camera, const Pose3& T_world_cam, const Vec2& uv_px,
                                            double ground_z_m) {
   const Vec3 ray_world = T_world_cam.rotation() * camera.unproject(uv_px);

@@ -136,6 +136,47 @@ TEST(Geolocation, RecoversProjectedGroundPointsForAnyAttitude) {
   EXPECT_GT(located, 300);
 }
 
+TEST(Geolocation, ProjectingALocatedTargetGivesItsPixelBackWithTheCameraOffset) {
+  // project_relative_point is the inverse of locate_target with the same camera offset and attitude
+  // (the pipeline's hints and gates used to project without the offset: 0.1 m apart at the default).
+  const PinholeCamera camera = test_camera();
+  int checked = 0;
+  for (double roll : range_deg(-10, 10, 10))
+    for (double pitch_body : range_deg(-8, 8, 8))
+      for (double gimbal_pitch : range_deg(-80, -20, 20))
+        for (double gimbal_yaw : range_deg(-40, 40, 40)) {
+          GeolocationInput in;
+          in.gimbal = GimbalAngles{gimbal_yaw, gimbal_pitch};
+          in.R_world_body = rotation_from_ypr(0.7, pitch_body, roll);
+          in.altitude_m = 6.0;
+          in.p_body_cam_m = Vec3(0.3, -0.1, 0.2);
+          for (const Vec2 uv : {Vec2(320, 180), Vec2(100, 60), Vec2(600, 330)}) {
+            in.uv_px = uv;
+            auto rel = locate_target(camera, in);
+            if (!rel) continue;
+            EXPECT_NEAR(rel->p_world_rel_m.z(), in.altitude_m, 1e-9);
+            auto back = project_relative_point(camera, in, rel->p_world_rel_m);
+            ASSERT_TRUE(back);
+            EXPECT_NEAR((*back - uv).norm(), 0.0, 1e-6) << "uv " << uv.transpose();
+            ++checked;
+          }
+        }
+  EXPECT_GT(checked, 200);
+  // Without the offset the same point lands elsewhere: the offset is not negligible up close.
+  GeolocationInput in;
+  in.gimbal = GimbalAngles{0.0, deg_to_rad(-60.0)};
+  in.altitude_m = 2.0;
+  in.p_body_cam_m = Vec3(0.3, 0.0, 0.2);
+  in.uv_px = Vec2(320, 180);
+  auto rel = locate_target(camera, in);
+  ASSERT_TRUE(rel);
+  GeolocationInput no_offset = in;
+  no_offset.p_body_cam_m = Vec3::Zero();
+  auto wrong = project_relative_point(camera, no_offset, rel->p_world_rel_m);
+  ASSERT_TRUE(wrong);
+  EXPECT_GT((*wrong - in.uv_px).norm(), 5.0);
+}
+
 TEST(Geolocation, RejectsBadInputWithClearMessages) {
   const PinholeCamera cam = test_camera();
   GeolocationInput in;

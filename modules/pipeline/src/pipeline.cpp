@@ -122,11 +122,11 @@ Status Pipeline::select_target(const FrameInput& frame, const cv::Rect2d& box_px
 }
 
 std::optional<Vec2> Pipeline::project_to_image(const Vec2& p_world_m, double height_m, const NavState& nav) const {
+  // The inverse of measure()'s geometry, camera offset included (geolocation_input).
+  estimation::GeolocationInput in = geolocation_input(nav, Vec2(0, 0));
+  in.altitude_m = nav.altitude_m - height_m;
   const Vec2 rel = p_world_m - nav.p_world_m;
-  const Vec3 rel_world(rel.x(), rel.y(), nav.altitude_m - height_m);
-  const Mat3 R_world_base = params_.gimbal_stabilized ? Rz(nav.yaw_rad()) : nav.R_world_body();
-  const Vec3 dir_cam = estimation::R_body_cam(nav.gimbal).transpose() * (R_world_base.transpose() * rel_world);
-  return camera_.project(dir_cam);
+  return estimation::project_relative_point(camera_, in, Vec3(rel.x(), rel.y(), in.altitude_m));
 }
 
 std::optional<double> Pipeline::projected_height_px(const Vec2& p_world_m, const NavState& nav) const {

@@ -55,6 +55,12 @@ struct RelativeTarget {
 Result<RelativeTarget> locate_target(const PinholeCamera& camera, const GeolocationInput& input,
                                      const GeolocationParams& params = {});
 
+// The inverse of eq. 1-2, with the same geometry (camera offset and attitude as locate_target applies
+// them; in.uv_px is not used): the pixel where a point p_world_rel_m relative to the vehicle (world NED
+// axes; a point on the target's plane has z = in.altitude_m) appears; none behind the camera.
+std::optional<Vec2> project_relative_point(const PinholeCamera& camera, const GeolocationInput& in,
+                                           const Vec3& p_world_rel_m);
+
 // The ray through uv_px from a camera at T_world_cam, intersected with the horizontal plane
 // z_world = ground_z_m (NED, z down). nullopt when the ray does not reach the plane ahead.
 std::optional<Vec3> intersect_ground_plane(const PinholeCamera& camera, const Pose3& T_world_cam,
