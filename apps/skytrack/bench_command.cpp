@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "skytrack/io/script.hpp"
 #include "skytrack/eval/report.hpp"
 #include "skytrack/eval/runner.hpp"
 
@@ -48,31 +49,6 @@ std::string command_line(const BenchCliOptions& o, const std::vector<std::string
   if (o.max_frames > 0) cmd += " --max-frames " + std::to_string(o.max_frames);
   if (o.lost_box != "empty") cmd += " --lost-box " + o.lost_box;
   return cmd;
-}
-
-// plot_bench.py: in the source tree this binary was built from, else next to the executable, else in
-// ../share/skytrack of an installed tree.
-std::string find_plot_script() {
-  std::vector<fs::path> candidates = {fs::path(SKYTRACK_SOURCE_DIR) / "scripts" / "plot_bench.py"};
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    candidates.push_back(exe.parent_path() / "plot_bench.py");
-    candidates.push_back(exe.parent_path() / ".." / "share" / "skytrack" / "plot_bench.py");
-  }
-  for (const auto& c : candidates)
-    if (fs::is_regular_file(c, ec)) return c.string();
-  return {};
-}
-
-// Interpreters to try: $SKYTRACK_PYTHON, then python3 on PATH, then the system one (a PATH python3
-// from a virtual environment or pyenv may lack matplotlib while the Debian package has it).
-std::vector<std::string> python_candidates() {
-  std::vector<std::string> out;
-  if (const char* env = std::getenv("SKYTRACK_PYTHON"); env && *env) out.emplace_back(env);
-  out.emplace_back("python3");
-  out.emplace_back("/usr/bin/python3");
-  return out;
 }
 
 class Progress {
@@ -139,8 +115,8 @@ int run_bench(const BenchCliOptions& o) {
   ctx.generated_utc = eval::utc_now_iso8601();
   ctx.machine = eval::describe_machine();
   ctx.threads = cv::getNumThreads();
-  ctx.plot_script = find_plot_script();
-  ctx.python = python_candidates();
+  ctx.plot_script = io::find_script("plot_bench.py", SKYTRACK_SOURCE_DIR);
+  ctx.python = io::python_interpreters();
   auto report = eval::write_report(*result, ctx, o.output);
   if (!report) {
     std::cerr << "skytrack bench: cannot write the report: " << report.error().message << "\n";

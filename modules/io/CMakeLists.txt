@@ -1,5 +1,5 @@
 skytrack_add_module(NAME io
-  SOURCES src/frame_source.cpp src/video_writer.cpp
+  SOURCES src/frame_source.cpp src/video_writer.cpp src/script.cpp
   PUBLIC_DEPS skytrack::core opencv_core
   PRIVATE_DEPS opencv_imgcodecs opencv_imgproc opencv_videoio
 )

@@ -1,12 +1,11 @@
 #include "skytrack/eval/report.hpp"
 
+#include "skytrack/io/script.hpp"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/version.hpp>
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,7 +20,6 @@
 #include <sstream>
 #include <thread>
 
-extern char** environ;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -486,53 +484,12 @@ std::string read_first_line(const std::string& path, const std::string& key) {
   return {};
 }
 
-std::string last_nonempty_line(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return last;
-}
-
 }  // namespace
 
 Status render_plots(const std::vector<std::string>& interpreters, const std::string& script, const std::string& curves_json,
                     const std::string& output_dir) {
-  std::error_code ec;
-  if (!fs::is_regular_file(script, ec)) return make_error(ErrorCode::kNotFound, script + ": plot script not found");
-  if (interpreters.empty()) return make_error(ErrorCode::kInvalidArgument, "no python interpreter to run " + script);
-  const std::string log = (fs::path(output_dir) / "plot.log").string();
-  std::string failures;
-  for (const auto& py : interpreters) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd < 0) return make_error(ErrorCode::kIoError, log + ": cannot open for writing");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, fd, STDOUT_FILENO);
-    posix_spawn_file_actions_adddup2(&actions, fd, STDERR_FILENO);
-    posix_spawn_file_actions_addclose(&actions, fd);
-    std::vector<std::string> args = {py, script, curves_json, output_dir};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    const int rc = posix_spawnp(&pid, py.c_str(), &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(fd);
-    if (rc != 0) {
-      failures += (failures.empty() ? "" : "; ") + py + ": cannot run (" + std::strerror(rc) + ")";
-      continue;
-    }
-    int wstatus = 0;
-    while (waitpid(pid, &wstatus, 0) < 0 && errno == EINTR) {
-    }
-    if (WIFEXITED(wstatus) && WEXITSTATUS(wstatus) == 0) return {};
-    const std::string msg = last_nonempty_line(log);
-    failures += (failures.empty() ? "" : "; ") + py + ": " +
-                (WIFEXITED(wstatus) ? "exit code " + std::to_string(WEXITSTATUS(wstatus)) : std::string("killed by a signal")) +
-                (msg.empty() ? "" : " (" + msg + ")");
-  }
-  return make_error(ErrorCode::kUnsupported, failures + "; see " + log);
+  return io::run_script(interpreters, script, {curves_json, output_dir},
+                        (std::filesystem::path(output_dir) / "plot.log").string());
 }
 
 std::string describe_machine() {

@@ -4,7 +4,9 @@ skytrack_add_module(NAME closed_loop
     src/metrics.cpp
     src/closed_loop.cpp
     src/lockstep.cpp
-  PUBLIC_DEPS skytrack::pipeline skytrack::onboard skytrack::sim opencv_core
+    src/report.cpp
+  PUBLIC_DEPS skytrack::pipeline skytrack::onboard skytrack::sim opencv_core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS skytrack::io
 )
 
 skytrack_add_test(NAME closed_loop_metrics_test
