@@ -19,7 +19,7 @@ skytrack_add_module(NAME sim
     src/scenario.cpp
     src/simulator.cpp
   PUBLIC_DEPS skytrack::core opencv_core
-  PRIVATE_DEPS OpenGL::EGL OpenGL::OpenGL opencv_imgproc opencv_imgcodecs
+  PRIVATE_DEPS skytrack::estimation OpenGL::EGL OpenGL::OpenGL opencv_imgproc opencv_imgcodecs
 )
 
 # The fused noise pass (src/camera_sensor.cpp) is compiled for several instruction sets; without FMA

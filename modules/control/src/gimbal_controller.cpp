@@ -89,7 +89,7 @@ GimbalCommand GimbalPdController::update(const GimbalMeasurement& m, Timestamp t
 
   if (params_.prediction == GimbalPrediction::kLineOfSight) {
     // The target's line of sight in the gimbal base frame at capture.
-    const Vec3 los_body = estimation::R_body_cam(m.angles) * camera_.unproject(m.uv_px);
+    const Vec3 los_body = estimation::R_base_cam(m.angles) * camera_.unproject(m.uv_px);
     GimbalAngles los = estimation::pointing_angles(los_body, m.angles.yaw_rad);
     if (los_yaw_.size() > 0) {  // unwrap yaw against the previous sample so eq. 6 sees no 2 pi jumps
       const double prev = *los_yaw_.predict(0.0);
@@ -109,8 +109,8 @@ GimbalCommand GimbalPdController::update(const GimbalMeasurement& m, Timestamp t
       ff_pitch = sp.rate + sp.acceleration * h;
     }
     reference = now;
-    const Vec3 want_body = estimation::R_body_gimbal(want) * Vec3::UnitX();
-    const auto uv = camera_.project(estimation::R_body_cam(now).transpose() * want_body);
+    const Vec3 want_body = estimation::R_base_gimbal(want) * Vec3::UnitX();
+    const auto uv = camera_.project(estimation::R_base_cam(now).transpose() * want_body);
     cmd.forecast_uv_px = uv ? *uv : m.uv_px;
   } else {
     u_.push(m.t, m.uv_px.x());
@@ -120,7 +120,7 @@ GimbalCommand GimbalPdController::update(const GimbalMeasurement& m, Timestamp t
         params_.prediction == GimbalPrediction::kImagePlane ? params_.prediction_horizon_frames * frame_dt : 0.0;
     cmd.forecast_uv_px = Vec2(*u_.predict(h), *v_.predict(h));
     // The yaw and pitch that would centre the forecast pixel, from the gimbal angles at capture.
-    const Vec3 dir_body = estimation::R_body_cam(m.angles) * camera_.unproject(cmd.forecast_uv_px);
+    const Vec3 dir_body = estimation::R_base_cam(m.angles) * camera_.unproject(cmd.forecast_uv_px);
     const GimbalAngles want = estimation::pointing_angles(dir_body, m.angles.yaw_rad);
     e.yaw_rad = wrap_angle(want.yaw_rad - m.angles.yaw_rad);
     e.pitch_rad = want.pitch_rad - m.angles.pitch_rad;

@@ -75,13 +75,13 @@ LoopResult run_loop(const GimbalPdParams& params, TargetFn target_at, double dur
   LoopResult r;
   auto pointing_error = [&](double t) {
     const Vec3 to_target = (target_at(t) - p_body).normalized();
-    const Vec3 axis = estimation::R_body_cam(g) * Vec3::UnitZ();
+    const Vec3 axis = estimation::R_base_cam(g) * Vec3::UnitZ();
     return rad_to_deg(std::acos(std::clamp(axis.dot(to_target), -1.0, 1.0)));
   };
   for (int k = 0; k < frames; ++k) {
     const double t = k * kFrameS;
     // Capture.
-    const Vec3 p_cam = estimation::R_body_cam(g).transpose() * (target_at(t) - p_body);
+    const Vec3 p_cam = estimation::R_base_cam(g).transpose() * (target_at(t) - p_body);
     auto uv = cam.project(p_cam);
     if (uv) {
       *uv += Vec2(rng.normal(0, pixel_noise_px), rng.normal(0, pixel_noise_px));

@@ -15,7 +15,7 @@ enum InputIndex { kU, kV, kGimbalYaw, kGimbalPitch, kRoll, kPitch, kHeading, kAl
 using InputVec = Eigen::Matrix<double, kInputs, 1>;
 
 InputVec pack(const GeolocationInput& in) {
-  const Vec3 ypr = ypr_from_rotation(in.R_world_body);
+  const Vec3 ypr = ypr_from_rotation(in.R_world_base);
   InputVec x;
   x << in.uv_px.x(), in.uv_px.y(), in.gimbal.yaw_rad, in.gimbal.pitch_rad, ypr[2], ypr[1], ypr[0], in.altitude_m;
   return x;
@@ -25,7 +25,7 @@ GeolocationInput unpack(const InputVec& x, const GeolocationInput& like) {
   GeolocationInput in = like;
   in.uv_px = Vec2(x[kU], x[kV]);
   in.gimbal = GimbalAngles{x[kGimbalYaw], x[kGimbalPitch]};
-  in.R_world_body = rotation_from_ypr(x[kHeading], x[kPitch], x[kRoll]);
+  in.R_world_base = rotation_from_ypr(x[kHeading], x[kPitch], x[kRoll]);
   in.altitude_m = x[kAltitude];
   return in;
 }
@@ -73,9 +73,9 @@ Result<RelativeTarget> locate_target(const PinholeCamera& camera, const Geolocat
 
   // Eq. 1: bearing ray of the pixel, rotated camera -> gimbal -> body -> heading-level frame.
   const Vec3 r_cam = camera.unproject(in.uv_px);
-  const Mat3 R_wl = R_world_level(in.R_world_body);
-  const Mat3 R_level_body = R_wl.transpose() * in.R_world_body;
-  const Vec3 r_level = R_level_body * (R_body_cam(in.gimbal) * r_cam);
+  const Mat3 R_wl = R_world_level(in.R_world_base);
+  const Mat3 R_level_body = R_wl.transpose() * in.R_world_base;
+  const Vec3 r_level = R_level_body * (R_base_cam(in.gimbal) * r_cam);
 
   const Vec3 p_level_cam = R_level_body * in.p_body_cam_m;
   const double cam_height_m = in.altitude_m - p_level_cam.z();
@@ -101,9 +101,9 @@ Result<RelativeTarget> locate_target(const PinholeCamera& camera, const Geolocat
 std::optional<Vec2> project_relative_point(const PinholeCamera& camera, const GeolocationInput& in,
                                            const Vec3& p_world_rel_m) {
   // locate_target puts the camera at R_level_body * p_body_cam_m in the level frame, i.e. at
-  // R_world_body * p_body_cam_m in world axes, and turns the ray by R_world_body * R_body_cam.
-  const Vec3 p_world_cam_rel = in.R_world_body * in.p_body_cam_m;
-  const Vec3 dir_cam = R_body_cam(in.gimbal).transpose() * (in.R_world_body.transpose() * (p_world_rel_m - p_world_cam_rel));
+  // R_world_base * p_body_cam_m in world axes, and turns the ray by R_world_base * R_base_cam.
+  const Vec3 p_world_cam_rel = in.R_world_base * in.p_body_cam_m;
+  const Vec3 dir_cam = R_base_cam(in.gimbal).transpose() * (in.R_world_base.transpose() * (p_world_rel_m - p_world_cam_rel));
   return camera.project(dir_cam);
 }
 
@@ -146,7 +146,7 @@ Result<DistanceErrorStats> distance_estimation_error(const PinholeCamera& true_c
   GeolocationInput truth;
   truth.uv_px = Vec2(k.cx_px, k.cy_px) + c.target_offset_px;
   truth.gimbal = GimbalAngles{c.gimbal_yaw_rad, pitch_from_off_nadir(c.off_nadir_rad)};
-  truth.R_world_body = rotation_from_ypr(0.0, c.vehicle_pitch_rad, c.vehicle_roll_rad);
+  truth.R_world_base = rotation_from_ypr(0.0, c.vehicle_pitch_rad, c.vehicle_roll_rad);
   truth.altitude_m = c.altitude_m;
   auto true_target = locate_target(true_camera, truth, params);
   if (!true_target) return true_target.error();

@@ -4,7 +4,7 @@
 
 namespace skytrack::estimation {
 
-Mat3 R_body_gimbal(const GimbalAngles& a) {
+Mat3 R_base_gimbal(const GimbalAngles& a) {
   return (Eigen::AngleAxisd(a.yaw_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(a.pitch_rad, Vec3::UnitY()))
       .toRotationMatrix();
 }
@@ -18,7 +18,12 @@ Mat3 R_gimbal_cam() {
   return R;
 }
 
-Mat3 R_body_cam(const GimbalAngles& a) { return R_body_gimbal(a) * R_gimbal_cam(); }
+Mat3 R_base_cam(const GimbalAngles& a) { return R_base_gimbal(a) * R_gimbal_cam(); }
+
+Mat3 R_body_cam(const Mat3& R_world_body, const GimbalAngles& a, bool stabilized) {
+  if (!stabilized) return R_base_cam(a);
+  return R_world_body.transpose() * R_world_level(R_world_body) * R_base_cam(a);
+}
 
 GimbalAngles pointing_angles(const Vec3& dir_body, double yaw_hint_rad) {
   const double horizontal = std::hypot(dir_body.x(), dir_body.y());

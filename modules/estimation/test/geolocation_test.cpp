@@ -21,24 +21,24 @@ std::vector<double> range_deg(double lo, double hi, double step) {
 
 TEST(Gimbal, AxesFollowTheConventions) {
   // Level gimbal: optical axis (camera z) is body forward, image right (camera x) is body right.
-  const Mat3 R0 = R_body_cam(GimbalAngles{0.0, 0.0});
+  const Mat3 R0 = R_base_cam(GimbalAngles{0.0, 0.0});
   EXPECT_NEAR((R0 * Vec3::UnitZ() - Vec3::UnitX()).norm(), 0.0, 1e-12);
   EXPECT_NEAR((R0 * Vec3::UnitX() - Vec3::UnitY()).norm(), 0.0, 1e-12);
   EXPECT_NEAR((R0 * Vec3::UnitY() - Vec3::UnitZ()).norm(), 0.0, 1e-12);
   // Pitch -90 deg looks straight down; image up (-y) is then body forward.
-  const Mat3 Rn = R_body_cam(GimbalAngles{0.0, -kPi / 2});
+  const Mat3 Rn = R_base_cam(GimbalAngles{0.0, -kPi / 2});
   EXPECT_NEAR((Rn * Vec3::UnitZ() - Vec3::UnitZ()).norm(), 0.0, 1e-12);
   EXPECT_NEAR((Rn * -Vec3::UnitY() - Vec3::UnitX()).norm(), 0.0, 1e-12);
   // Positive yaw turns the optical axis to the right.
-  EXPECT_GT((R_body_cam(GimbalAngles{0.3, 0.0}) * Vec3::UnitZ()).y(), 0.0);
+  EXPECT_GT((R_base_cam(GimbalAngles{0.3, 0.0}) * Vec3::UnitZ()).y(), 0.0);
   // Positive pitch tilts it up (negative z in FRD).
-  EXPECT_LT((R_body_cam(GimbalAngles{0.0, 0.3}) * Vec3::UnitZ()).z(), 0.0);
+  EXPECT_LT((R_base_cam(GimbalAngles{0.0, 0.3}) * Vec3::UnitZ()).z(), 0.0);
 }
 
 TEST(Gimbal, PointingAnglesInvertTheOpticalAxis) {
   for (double yaw : range_deg(-170, 170, 10))
     for (double pitch : range_deg(-85, 85, 5)) {
-      const Vec3 axis = R_body_cam(GimbalAngles{yaw, pitch}) * Vec3::UnitZ();
+      const Vec3 axis = R_base_cam(GimbalAngles{yaw, pitch}) * Vec3::UnitZ();
       const GimbalAngles a = pointing_angles(axis);
       EXPECT_NEAR(wrap_angle(a.yaw_rad - yaw), 0.0, 1e-12);
       EXPECT_NEAR(a.pitch_rad, pitch, 1e-12);
@@ -79,7 +79,7 @@ TEST(Geolocation, LiteralEquationsOneAndTwo) {
       for (double u : {40.0, 320.0, 600.0})
         for (double v : {30.0, 180.0, 330.0}) {
           const GimbalAngles g{yaw, pitch_from_off_nadir(theta)};
-          const Vec3 p_B = R_body_cam(g) * (K.inverse() * Vec3(u, v, 1.0));  // eq. 1
+          const Vec3 p_B = R_base_cam(g) * (K.inverse() * Vec3(u, v, 1.0));  // eq. 1
           if (p_B.z() <= std::cos(deg_to_rad(80.0)) * p_B.norm()) continue;  // near or above the horizon
           const double h = 5.0;
           const double d = h / p_B.z() * std::hypot(p_B.x(), p_B.y());  // eq. 2
@@ -110,7 +110,7 @@ TEST(Geolocation, RecoversProjectedGroundPointsForAnyAttitude) {
     const Vec3 p_body_cam(rng.uniform(-0.2, 0.2), rng.uniform(-0.1, 0.1), rng.uniform(0.0, 0.2));
     const Vec3 p_world_body(rng.uniform(-50, 50), rng.uniform(-50, 50), -h);  // ground at z = 0
     const Pose3 T_world_body(R_world_body, p_world_body);
-    const Pose3 T_body_cam(R_body_cam(g), p_body_cam);
+    const Pose3 T_body_cam(R_base_cam(g), p_body_cam);
     const Pose3 T_world_cam = T_world_body * T_body_cam;
     // A ground point somewhere in view.
     const Vec2 uv_aim(rng.uniform(20, 620), rng.uniform(20, 340));
@@ -123,7 +123,7 @@ TEST(Geolocation, RecoversProjectedGroundPointsForAnyAttitude) {
     GeolocationInput in;
     in.uv_px = *uv;
     in.gimbal = g;
-    in.R_world_body = R_world_body;
+    in.R_world_base = R_world_body;
     in.altitude_m = h;
     in.p_body_cam_m = p_body_cam;
     auto r = locate_target(cam, in);
@@ -147,7 +147,7 @@ TEST(Geolocation, ProjectingALocatedTargetGivesItsPixelBackWithTheCameraOffset) 
         for (double gimbal_yaw : range_deg(-40, 40, 40)) {
           GeolocationInput in;
           in.gimbal = GimbalAngles{gimbal_yaw, gimbal_pitch};
-          in.R_world_body = rotation_from_ypr(0.7, pitch_body, roll);
+          in.R_world_base = rotation_from_ypr(0.7, pitch_body, roll);
           in.altitude_m = 6.0;
           in.p_body_cam_m = Vec3(0.3, -0.1, 0.2);
           for (const Vec2 uv : {Vec2(320, 180), Vec2(100, 60), Vec2(600, 330)}) {
@@ -191,7 +191,7 @@ TEST(Geolocation, RejectsBadInputWithClearMessages) {
   r = locate_target(cam, in);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("max_off_nadir_deg"), std::string::npos);
-  EXPECT_FALSE(intersect_ground_plane(cam, Pose3(R_body_cam(in.gimbal), Vec3(0, 0, -5)), Vec2(320, 10), 0.0));
+  EXPECT_FALSE(intersect_ground_plane(cam, Pose3(R_base_cam(in.gimbal), Vec3(0, 0, -5)), Vec2(320, 10), 0.0));
 }
 
 // The propagated covariance matches the Monte Carlo spread of the located point.
@@ -200,14 +200,14 @@ TEST(Geolocation, CovarianceMatchesMonteCarlo) {
   GeolocationInput in;
   in.uv_px = Vec2(350, 200);
   in.gimbal = GimbalAngles{0.4, pitch_from_off_nadir(deg_to_rad(45))};
-  in.R_world_body = rotation_from_ypr(0.8, 0.05, -0.03);
+  in.R_world_base = rotation_from_ypr(0.8, 0.05, -0.03);
   in.altitude_m = 5.0;
   GeolocationNoise noise;
   auto cov = horizontal_covariance(cam, in, noise);
   ASSERT_TRUE(cov.ok()) << cov.error().message;
 
   Rng rng(3, "covariance_mc");
-  const Vec3 ypr = ypr_from_rotation(in.R_world_body);
+  const Vec3 ypr = ypr_from_rotation(in.R_world_base);
   const int n = 20000;
   std::vector<Vec2> pts;
   Vec2 mean = Vec2::Zero();
@@ -216,7 +216,7 @@ TEST(Geolocation, CovarianceMatchesMonteCarlo) {
     s.uv_px += Vec2(rng.normal(0, noise.pixel_sigma_px), rng.normal(0, noise.pixel_sigma_px));
     s.gimbal.yaw_rad += rng.normal(0, deg_to_rad(noise.gimbal_angle_sigma_deg));
     s.gimbal.pitch_rad += rng.normal(0, deg_to_rad(noise.gimbal_angle_sigma_deg));
-    s.R_world_body = rotation_from_ypr(ypr[0] + rng.normal(0, deg_to_rad(noise.heading_sigma_deg)),
+    s.R_world_base = rotation_from_ypr(ypr[0] + rng.normal(0, deg_to_rad(noise.heading_sigma_deg)),
                                        ypr[1] + rng.normal(0, deg_to_rad(noise.pitch_sigma_deg)),
                                        ypr[2] + rng.normal(0, deg_to_rad(noise.roll_sigma_deg)));
     s.altitude_m += rng.normal(0, noise.altitude_sigma_m);

@@ -22,7 +22,7 @@ Mat2 geolocation_R() {
   GeolocationInput in;
   in.uv_px = Vec2(cam.intrinsics().cx_px, cam.intrinsics().cy_px);
   in.gimbal = GimbalAngles{0.3, pitch_from_off_nadir(deg_to_rad(45.0))};
-  in.R_world_body = rotation_from_ypr(0.6, 0.0, 0.0);
+  in.R_world_base = rotation_from_ypr(0.6, 0.0, 0.0);
   in.altitude_m = 5.0;
   auto R = horizontal_covariance(cam, in, GeolocationNoise{});
   EXPECT_TRUE(R.ok());
@@ -315,7 +315,7 @@ TEST(ImmEkf, TakesLocatedTargetsAsMeasurements) {
   GeolocationInput in;
   in.uv_px = Vec2(cam.intrinsics().cx_px, cam.intrinsics().cy_px);
   in.gimbal = GimbalAngles{0.0, pitch_from_off_nadir(deg_to_rad(45.0))};
-  in.R_world_body = rotation_from_ypr(kPi / 2, 0.0, 0.0);  // facing east
+  in.R_world_base = rotation_from_ypr(kPi / 2, 0.0, 0.0);  // facing east
   in.altitude_m = 5.0;
   auto rel = locate_target(cam, in);
   ASSERT_TRUE(rel.ok());

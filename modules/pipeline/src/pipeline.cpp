@@ -63,7 +63,7 @@ estimation::GeolocationInput Pipeline::geolocation_input(const NavState& nav, co
   in.uv_px = uv_px;
   in.gimbal = nav.gimbal;
   // A stabilised gimbal's base is the heading-level frame: the camera ignores the body's roll and pitch.
-  in.R_world_body = params_.gimbal_stabilized ? Rz(nav.yaw_rad()) : nav.R_world_body();
+  in.R_world_base = params_.gimbal_stabilized ? Rz(nav.yaw_rad()) : nav.R_world_body();
   // Eq. 2 intersects with the plane of the tracked point, target_height_m above the ground.
   in.altitude_m = nav.altitude_m - params_.target_height_m;
   in.p_body_cam_m = Vec3(params_.camera_x_m, params_.camera_y_m, params_.camera_z_m);

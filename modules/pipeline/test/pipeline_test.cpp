@@ -67,7 +67,7 @@ struct Scene {
   [[nodiscard]] std::optional<Vec2> pixel_of(const Vec2& p_world, const NavState& s) const {
     const Vec3 rel(p_world.x() - s.p_world_m.x(), p_world.y() - s.p_world_m.y(), s.altitude_m - params.target_height_m);
     const Mat3 R_world_base = Eigen::AngleAxisd(s.yaw_rad(), Vec3::UnitZ()).toRotationMatrix();
-    return camera.project(estimation::R_body_cam(s.gimbal).transpose() * (R_world_base.transpose() * rel));
+    return camera.project(estimation::R_base_cam(s.gimbal).transpose() * (R_world_base.transpose() * rel));
   }
 
   [[nodiscard]] TrackOutput box_at(const Vec2& uv, TrackStatus status = TrackStatus::kTracking) const {
@@ -85,7 +85,7 @@ struct Scene {
     const Mat3 R_world_base = Eigen::AngleAxisd(s.yaw_rad(), Vec3::UnitZ()).toRotationMatrix();
     auto project = [&](double h) {
       const Vec3 rel(p_world.x() - s.p_world_m.x(), p_world.y() - s.p_world_m.y(), s.altitude_m - h);
-      return *camera.project(estimation::R_body_cam(s.gimbal).transpose() * (R_world_base.transpose() * rel));
+      return *camera.project(estimation::R_base_cam(s.gimbal).transpose() * (R_world_base.transpose() * rel));
     };
     return (project(0.0) - project(2.0 * params.target_height_m)).norm();
   }

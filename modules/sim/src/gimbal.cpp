@@ -1,5 +1,7 @@
 #include "skytrack/sim/gimbal.hpp"
 
+#include "skytrack/estimation/gimbal.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -10,30 +12,9 @@ Gimbal::Gimbal(const GimbalParams& params) : p_(params) {
   s_.yaw_rad = deg_to_rad(std::clamp(p_.initial_yaw_deg, p_.yaw_min_deg, p_.yaw_max_deg));
 }
 
-Mat3 Gimbal::R_mount_gimbal(double pitch_rad, double yaw_rad) {
-  return (Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch_rad, Vec3::UnitY())).toRotationMatrix();
-}
-
-Mat3 Gimbal::R_gimbal_cam() {
-  Mat3 R;
-  // Columns: optical x (right) = gimbal y, optical y (down) = gimbal z, optical z (forward) = gimbal x.
-  R << 0, 0, 1,  //
-      1, 0, 0,   //
-      0, 1, 0;
-  return R;
-}
-
 Pose3 Gimbal::T_body_cam(const Mat3& R_world_body, const GimbalState& s) const {
-  const Mat3 R_gc = R_mount_gimbal(s.pitch_rad, s.yaw_rad) * R_gimbal_cam();
-  Mat3 R_body_cam;
-  if (p_.stabilized) {
-    const double body_yaw = ypr_from_rotation(R_world_body).x();
-    const Mat3 R_world_mount = Eigen::AngleAxisd(body_yaw, Vec3::UnitZ()).toRotationMatrix();
-    R_body_cam = R_world_body.transpose() * R_world_mount * R_gc;
-  } else {
-    R_body_cam = R_gc;
-  }
-  return {R_body_cam, Vec3(p_.mount_x_m, p_.mount_y_m, p_.mount_z_m)};
+  const Mat3 R = estimation::R_body_cam(R_world_body, estimation::GimbalAngles{s.yaw_rad, s.pitch_rad}, p_.stabilized);
+  return {R, Vec3(p_.mount_x_m, p_.mount_y_m, p_.mount_z_m)};
 }
 
 void Gimbal::advance_axis(double& angle, double& rate, double rate_cmd, const AxisLimits& lim, double dt) const {

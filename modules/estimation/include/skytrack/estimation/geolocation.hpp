@@ -37,8 +37,9 @@ struct GeolocationParams {
 // One observation of the target, all at the image's capture time.
 struct GeolocationInput {
   Vec2 uv_px{0, 0};                        // target pixel (e.g. the box's bottom-centre or centre)
-  GimbalAngles gimbal;                     // gimbal angles relative to the body
-  Mat3 R_world_body = Mat3::Identity();    // vehicle attitude (NED <- FRD)
+  GimbalAngles gimbal;                     // gimbal angles relative to the gimbal's base
+  Mat3 R_world_base = Mat3::Identity();    // the gimbal's base in the world (NED): the body's attitude, or
+                                           // for a stabilised gimbal the heading-level frame Rz(yaw)
   double altitude_m = 5.0;                 // height of the vehicle above the target's ground plane
   Vec3 p_body_cam_m = Vec3::Zero();        // camera position in the body frame (seed 000: neglected)
 };

@@ -27,7 +27,7 @@ struct CameraFrame {
   cv::Mat image;         // 8-bit BGR or grey
 };
 
-// How the camera is carried: T_body_cam = translation(p_body_cam_m) * R_body_gimbal(angles) * R_gimbal_cam
+// How the camera is carried: T_body_cam = translation(p_body_cam_m) * R_base_gimbal(angles) * R_gimbal_cam
 // (estimation/gimbal.hpp); with a stabilised gimbal the angles are relative to the heading-level frame.
 struct CameraMount {
   bool gimbal_stabilized = true;        // seed 000's DJI Zenmuse X3 is stabilised

@@ -1,14 +1,10 @@
 #pragma once
 // Two-axis (pitch, yaw) camera gimbal with rate and angle limits.
 //
-// Frames: the gimbal frame has x along the optical axis, y right, z down (FRD-like). With both angles
-// zero it is aligned with its mount. Its orientation is R_mount_gimbal = Rz(yaw) * Ry(pitch): yaw turns
-// clockwise seen from above, pitch > 0 raises the optical axis, so pitch = -90 deg looks straight down.
-// Seed 000's gimbal "pitch" theta in eq. 1, 2 and 7 is measured from the vertical: theta = 90 deg + pitch.
-// The mount is either the body (R_world_mount = R_world_body) or, for a stabilised gimbal (DJI Zenmuse,
-// seed 000), the body's heading frame (roll and pitch of the body are compensated):
-// R_world_mount = Rz(body yaw). The camera optical frame (x right, y down, z forward) is fixed to the
-// gimbal: R_gimbal_cam maps optical z to gimbal x, optical x to gimbal y and optical y to gimbal z.
+// Frames and the camera's orientation are estimation/gimbal.hpp's, the one place the simulator and the
+// onboard estimation share: the gimbal's base is the body or, for a stabilised gimbal (DJI Zenmuse,
+// seed 000), the body's heading frame; R_base_gimbal = Rz(yaw) * Ry(pitch) (pitch = -90 deg looks
+// straight down; seed 000's theta = 90 deg + pitch); T_body_cam's rotation is estimation::R_body_cam.
 //
 // Each axis follows its rate command through a first-order lag and saturates at its rate and angle
 // limits; angle set-points go through a proportional loop. Motion is integrated exactly per axis.
@@ -78,10 +74,6 @@ class Gimbal {
   void set_state(const GimbalState& s) { s_ = s; }
   [[nodiscard]] const GimbalParams& params() const { return p_; }
 
-  // R_mount_gimbal for given angles.
-  static Mat3 R_mount_gimbal(double pitch_rad, double yaw_rad);
-  // Fixed rotation from camera optical to gimbal axes.
-  static Mat3 R_gimbal_cam();
   // T_body_cam for a body attitude and gimbal angles (the stabilised mount depends on the attitude).
   [[nodiscard]] Pose3 T_body_cam(const Mat3& R_world_body, const GimbalState& s) const;
 
