@@ -31,6 +31,7 @@
 #include "skytrack/core/time.hpp"
 #include "skytrack/eval/ground_truth.hpp"
 #include "skytrack/eval/metrics.hpp"
+#include "skytrack/eval/track_log.hpp"
 #include "skytrack/io/frame_source.hpp"
 #include "skytrack/io/video_writer.hpp"
 
@@ -48,7 +49,6 @@ constexpr int kExitInterrupted = 130;  // SIGINT/SIGTERM: outputs are complete u
 constexpr const char* kFixtureDir = "data/fixtures/halmstad_V_DRONE_001";
 constexpr const char* kFixtureVideo = "V_DRONE_001.mp4";
 constexpr const char* kFixtureGroundtruth = "groundtruth_rect.txt";
-constexpr const char* kCsvHeader = "frame,time_s,x,y,w,h,confidence,status";
 
 struct TrackOptions {
   std::string input;           // video file, image folder, camera index or stream URL; empty: the built-in fixture
@@ -156,24 +156,12 @@ std::optional<fs::path> find_fixture_dir() {
   return std::nullopt;
 }
 
-// Counts and timings for the summary.
+// Timings for the summary (the counts are the TrackLog's).
 struct RunStats {
-  int rows = 0;
-  int tracking = 0;
-  int uncertain = 0;
-  int lost = 0;
   std::vector<int> corrupt_frames;
   int updates = 0;
   double tracker_s = 0.0;  // time inside update() (tracker-only speed: decode, drawing and output excluded)
   double loop_s = 0.0;     // wall time from the init frame to the last row, decode and output included
-  double confidence_sum = 0.0;
-  std::vector<eval::MaybeBox> predictions;  // per row; none when lost (as skytrack bench scores them)
-  void count(vision::TrackStatus s) {
-    ++rows;
-    if (s == vision::TrackStatus::kTracking) ++tracking;
-    if (s == vision::TrackStatus::kUncertain) ++uncertain;
-    if (s == vision::TrackStatus::kLost) ++lost;
-  }
 };
 
 // Prints "frame k/N, fps" to stderr about once a second: in place on a terminal, one line otherwise.
@@ -329,10 +317,9 @@ int run_track(TrackOptions opt) {
     return run_track_pipeline(std::move(in));
   }
   const fs::path csv_path = out_dir / "track.csv";
-  std::ofstream csv(csv_path, std::ios::trunc);
-  if (!csv) return fail("--output: cannot write " + csv_path.string() + " (directory not writable?)");
-  csv << kCsvHeader << "\n" << std::flush;
-  if (!csv) return fail("--output: cannot write " + csv_path.string());
+  auto track_log_r = eval::TrackLog::open(csv_path.string());
+  if (!track_log_r) return fail("--output: " + track_log_r.error().message);
+  eval::TrackLog& track_log = *track_log_r;
 
   // --- Skip to the start frame ---
   std::optional<Timestamp> t_first;  // the source's first frame time: time_s counts from it
@@ -403,17 +390,10 @@ int run_track(TrackOptions opt) {
   cv::Mat last_image = init_frame->image;
   double last_time_s = 0.0;
   auto emit = [&](int index, double time_s, const vision::TrackOutput& out, const cv::Mat& image, const std::string& note) -> bool {
-    char row[256];
-    std::snprintf(row, sizeof row, "%d,%.6f,%.2f,%.2f,%.2f,%.2f,%.4f,%s\n", index, time_s, out.box_px.x, out.box_px.y,
-                  out.box_px.width, out.box_px.height, out.confidence, vision::to_string(out.status));
-    csv << row << std::flush;
-    if (!csv) {
-      run_error = "writing " + csv_path.string() + " failed at frame " + std::to_string(index);
+    if (auto st = track_log.row(index, time_s, out); !st) {
+      run_error = st.error().message;
       return false;
     }
-    stats.count(out.status);
-    stats.confidence_sum += out.confidence;
-    stats.predictions.push_back(out.status == vision::TrackStatus::kLost ? eval::MaybeBox{} : eval::MaybeBox{out.box_px});
     if (!video && !opt.show) return true;
     OverlayInfo info;
     info.frame_index = index;
@@ -453,8 +433,8 @@ int run_track(TrackOptions opt) {
   bool ok = emit(init_index, last_time_s, last, init_frame->image, "init");
   init_frame.reset();
 
-  while (ok && !stopped_by_user && g_stop_signal == 0 && (opt.max_frames <= 0 || stats.rows < opt.max_frames)) {
-    progress.update(stats.rows);
+  while (ok && !stopped_by_user && g_stop_signal == 0 && (opt.max_frames <= 0 || track_log.rows() < opt.max_frames)) {
+    progress.update(track_log.rows());
     auto f = source->next();
     const int index = next_index++;
     if (!f) {
@@ -493,7 +473,7 @@ int run_track(TrackOptions opt) {
   stats.loop_s = loop_clock.elapsed_s();
   progress.finish();
   const bool interrupted = g_stop_signal != 0;
-  csv.close();
+  track_log.close();
   if (video) video->close();
   if (opt.show) {
     try {
@@ -505,51 +485,27 @@ int run_track(TrackOptions opt) {
   // --- Summary ---
   // Scored as skytrack bench scores a sequence (eval/metrics.hpp): from the initialisation frame, a
   // lost frame counts as no prediction, absent ground truth stays in the denominator.
-  std::optional<eval::Metrics> scores;
-  if (!groundtruth.empty()) {
-    const int available = std::clamp(static_cast<int>(groundtruth.size()) - init_index, 0, stats.rows);
-    if (available < stats.rows)
-      warn("ground truth " + opt.groundtruth + " ends " + std::to_string(stats.rows - available) +
-           " frames before the input; the scores cover the first " + std::to_string(available) + " frames");
-    const std::span<const eval::MaybeBox> gt(groundtruth.data() + init_index, static_cast<std::size_t>(available));
-    const std::span<const eval::MaybeBox> pred(stats.predictions.data(), static_cast<std::size_t>(available));
-    scores = eval::compute_metrics(gt, pred);
-  }
+  const std::optional<eval::TrackScore> score = eval::score_track(groundtruth, init_index, track_log.predictions());
+  if (score && score->covered < track_log.rows())
+    warn("ground truth " + opt.groundtruth + " ends " + std::to_string(track_log.rows() - score->covered) +
+         " frames before the input; the scores cover the first " + std::to_string(score->covered) + " frames");
 
-  nlohmann::json j;
+  nlohmann::json j = eval::track_summary_json(track_log, score, opt.groundtruth);
   j["input"] = opt.input;
   j["source"] = source->describe();
   j["tracker"] = opt.tracker;
   j["tracker_params"] = opt.tracker_config.empty() ? nlohmann::json(nullptr) : nlohmann::json(opt.tracker_config);
   j["roi"] = {roi->x, roi->y, roi->width, roi->height};
   j["start_frame"] = init_index;
-  j["frames"] = stats.rows;
-  j["tracking"] = stats.tracking;
-  j["uncertain"] = stats.uncertain;
-  j["lost"] = stats.lost;
   j["corrupt_frames"] = stats.corrupt_frames;
-  j["mean_confidence"] = stats.rows > 0 ? stats.confidence_sum / stats.rows : 0.0;
   j["tracker_fps"] = stats.tracker_s > 0 && stats.updates > 0 ? nlohmann::json(stats.updates / stats.tracker_s) : nlohmann::json(nullptr);
-  j["end_to_end_fps"] = stats.loop_s > 0 ? nlohmann::json(stats.rows / stats.loop_s) : nlohmann::json(nullptr);
+  j["end_to_end_fps"] = stats.loop_s > 0 ? nlohmann::json(track_log.rows() / stats.loop_s) : nlohmann::json(nullptr);
   j["source_fps"] = fps;
-  j["csv"] = csv_path.string();
   j["video"] = video ? nlohmann::json(video->path()) : nlohmann::json(nullptr);
   j["video_codec"] = video ? nlohmann::json(video->fourcc()) : nlohmann::json(nullptr);
   j["interrupted"] = interrupted;
   j["stopped_by_user"] = stopped_by_user;
   j["error"] = run_error.empty() ? nlohmann::json(nullptr) : nlohmann::json(run_error);
-  if (scores) {
-    j["groundtruth"] = {{"file", opt.groundtruth},
-                        {"frames_scored", scores->frames},
-                        {"frames_target_present", scores->gt_present_frames},
-                        {"mean_iou", scores->mean_iou},
-                        {"success_auc", scores->auc},
-                        {"precision_20px", scores->precision_20px},
-                        {"norm_precision_0_2", scores->norm_precision_0_2},
-                        {"state_accuracy", scores->state_accuracy},
-                        {"mean_centre_error_px", scores->mean_centre_error_px ? nlohmann::json(*scores->mean_centre_error_px)
-                                                                              : nlohmann::json(nullptr)}};
-  }
   const fs::path summary_path = out_dir / "summary.json";
   {
     std::ofstream sj(summary_path, std::ios::trunc);
@@ -558,15 +514,15 @@ int run_track(TrackOptions opt) {
   }
 
   std::cout << "skytrack track: " << opt.tracker << " on " << source->describe() << "\n";
-  std::cout << "  frames " << stats.rows << " (from frame " << init_index << "): tracking " << stats.tracking
-            << ", uncertain " << stats.uncertain << ", lost " << stats.lost << ", corrupt " << stats.corrupt_frames.size()
+  std::cout << "  frames " << track_log.rows() << " (from frame " << init_index << "): tracking " << track_log.tracking()
+            << ", uncertain " << track_log.uncertain() << ", lost " << track_log.lost() << ", corrupt " << stats.corrupt_frames.size()
             << "\n";
   std::cout << "  speed: tracker " << fps_text(stats.updates, stats.tracker_s) << ", end-to-end "
-            << fps_text(stats.rows, stats.loop_s) << "\n";
-  if (scores) {
+            << fps_text(track_log.rows(), stats.loop_s) << "\n";
+  if (score) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "  vs ground truth (%d frames): mean IoU %.3f, success AUC %.3f, precision@20px %.3f\n",
-                  scores->frames, scores->mean_iou, scores->auc, scores->precision_20px);
+                  score->metrics.frames, score->metrics.mean_iou, score->metrics.auc, score->metrics.precision_20px);
     std::cout << buf;
   }
   std::cout << "  wrote " << csv_path.string();

@@ -10,7 +10,7 @@
 
 #include "overlay.hpp"
 #include "skytrack/core/params.hpp"
-#include "skytrack/eval/metrics.hpp"
+#include "skytrack/eval/track_log.hpp"
 #include "skytrack/io/video_writer.hpp"
 #include "skytrack/onboard/csv_log.hpp"
 #include "skytrack/onboard/kinematic_vehicle.hpp"
@@ -26,24 +26,25 @@ extern "C" void on_pipeline_stop(int sig) { g_pipeline_stop = sig; }
 // Stops the replay at a signal or after max_frames (the Timeline ends; everything so far is written).
 class StoppableReplay final : public onboard::Timeline {
  public:
-  StoppableReplay(onboard::ReplaySession& s, int max_frames, const int64_t& frames) : s_(s), max_(max_frames), frames_(frames) {}
+  StoppableReplay(onboard::ReplaySession& s, int max_frames, const eval::TrackLog& log)
+      : s_(s), max_(max_frames), log_(log) {}
   [[nodiscard]] Timestamp now() const override { return s_.now(); }
   Result<bool> wait_until(Timestamp deadline) override {
-    if (g_pipeline_stop != 0 || (max_ > 0 && frames_ >= max_)) return false;
+    if (g_pipeline_stop != 0 || (max_ > 0 && log_.rows() >= max_)) return false;
     return s_.wait_until(deadline);
   }
 
  private:
   onboard::ReplaySession& s_;
   int max_;
-  const int64_t& frames_;
+  const eval::TrackLog& log_;
 };
 
 // track.csv as `skytrack track` writes it, the annotated video, and the counts for the summary.
 class TrackOutputs final : public onboard::RunnerObserver {
  public:
-  TrackOutputs(const PipelineTrackInputs& in, std::ofstream& csv, std::optional<io::VideoWriter>& video)
-      : in_(in), csv_(csv), video_(video) {}
+  TrackOutputs(const PipelineTrackInputs& in, eval::TrackLog& log, std::optional<io::VideoWriter>& video)
+      : in_(in), log_(log), video_(video) {}
   void on_frame(const onboard::FrameEvent& e) override {
     if (e.frame->index < in_.start_frame) return;
     vision::TrackOutput out;
@@ -93,26 +94,14 @@ class TrackOutputs final : public onboard::RunnerObserver {
     row(last_index_, t.seconds(), out);
   }
   void row(int64_t index, double t_s, const vision::TrackOutput& out) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "%lld,%.6f,%.2f,%.2f,%.2f,%.2f,%.4f,%s\n", static_cast<long long>(index), t_s,
-                  out.box_px.x, out.box_px.y, out.box_px.width, out.box_px.height, out.confidence,
-                  vision::to_string(out.status));
-    csv_ << buf << std::flush;
-    if (!csv_ && error.empty()) error = "writing track.csv failed at frame " + std::to_string(index);
-    ++rows;
-    if (out.status == vision::TrackStatus::kTracking) ++tracking;
-    if (out.status == vision::TrackStatus::kUncertain) ++uncertain;
-    if (out.status == vision::TrackStatus::kLost) ++lost;
-    predictions.push_back(out.status == vision::TrackStatus::kLost ? eval::MaybeBox{} : eval::MaybeBox{out.box_px});
+    if (auto st = log_.row(index, t_s, out); !st && error.empty()) error = st.error().message;
   }
-  int64_t rows = 0, tracking = 0, uncertain = 0, lost = 0;
   std::vector<int64_t> corrupt;
-  std::vector<eval::MaybeBox> predictions;
   std::string error;
 
  private:
   const PipelineTrackInputs& in_;
-  std::ofstream& csv_;
+  eval::TrackLog& log_;
   std::optional<io::VideoWriter>& video_;
   cv::Rect2d last_box_;
   int64_t last_index_ = -1;
@@ -148,9 +137,8 @@ int run_track_pipeline(PipelineTrackInputs in) {
   onboard::FixedSelection selector(in.roi_px, in.start_frame);
 
   const std::filesystem::path csv_path = in.out_dir / "track.csv";
-  std::ofstream csv(csv_path, std::ios::trunc);
-  if (!csv) return fail("--output: cannot write " + csv_path.string());
-  csv << "frame,time_s,x,y,w,h,confidence,status\n" << std::flush;
+  auto track_log = eval::TrackLog::open(csv_path.string());
+  if (!track_log) return fail("--output: " + track_log.error().message);
   auto log = onboard::CsvLog::open(in.out_dir.string());
   if (!log) return fail("--output: " + log.error().message);
   std::optional<io::VideoWriter> video;
@@ -161,8 +149,8 @@ int run_track_pipeline(PipelineTrackInputs in) {
     video.emplace(std::move(*w));
   }
 
-  TrackOutputs outputs(in, csv, video);
-  StoppableReplay timeline(session, in.max_frames, outputs.rows);
+  TrackOutputs outputs(in, *track_log, video);
+  StoppableReplay timeline(session, in.max_frames, *track_log);
   onboard::RunnerParams rp;
   auto runner = onboard::OnboardRunner::create(rp, pipeline_params, {}, std::move(in.tracker), timeline, session,
                                                vehicle, selector);
@@ -184,50 +172,36 @@ int run_track_pipeline(PipelineTrackInputs in) {
   std::string run_error = !stats ? stats.error().message : outputs.error;
   if (run_error.empty() && !(*log)->error().empty()) run_error = (*log)->error();
 
-  std::optional<eval::Metrics> scores;
-  if (!in.groundtruth.empty() && in.start_frame < static_cast<int>(in.groundtruth.size())) {
-    const auto available = std::min<std::size_t>(in.groundtruth.size() - static_cast<std::size_t>(in.start_frame),
-                                                 outputs.predictions.size());
-    scores = eval::compute_metrics(
-        std::span<const eval::MaybeBox>(in.groundtruth.data() + in.start_frame, available),
-        std::span<const eval::MaybeBox>(outputs.predictions.data(), available));
-  }
-  nlohmann::json j;
+  const std::optional<eval::TrackScore> score = eval::score_track(in.groundtruth, in.start_frame, track_log->predictions());
+  nlohmann::json j = eval::track_summary_json(*track_log, score, in.groundtruth_file);
   j["mode"] = "pipeline";
   j["source"] = session.describe();
   j["tracker"] = in.tracker_name;
   j["roi"] = {in.roi_px.x, in.roi_px.y, in.roi_px.width, in.roi_px.height};
   j["start_frame"] = in.start_frame;
-  j["frames"] = outputs.rows;
-  j["tracking"] = outputs.tracking;
-  j["uncertain"] = outputs.uncertain;
-  j["lost"] = outputs.lost;
   j["corrupt_frames"] = outputs.corrupt;
   j["camera"] = {{"altitude_m", in.altitude_m}, {"pitch_deg", in.camera_pitch_deg}, {"hfov_deg", in.hfov_deg}};
   j["overrides"] = (*runner)->overrides();
   if (stats) {
     j["control_steps"] = stats->control_steps;
     j["pipeline_wall_s"] = stats->pipeline_wall_s;
-    j["end_to_end_fps"] = wall_s > 0 ? outputs.rows / wall_s : 0.0;
+    j["end_to_end_fps"] = wall_s > 0 ? track_log->rows() / wall_s : 0.0;
   }
   j["interrupted"] = g_pipeline_stop != 0;
   j["error"] = run_error.empty() ? nlohmann::json(nullptr) : nlohmann::json(run_error);
-  if (scores)
-    j["groundtruth"] = {{"file", in.groundtruth_file}, {"frames_scored", scores->frames}, {"success_auc", scores->auc},
-                        {"precision_20px", scores->precision_20px}, {"mean_iou", scores->mean_iou}};
   {
     std::ofstream sj(in.out_dir / "summary.json", std::ios::trunc);
     sj << j.dump(2) << "\n";
   }
   std::cout << "skytrack track --pipeline: " << in.tracker_name << " on " << session.describe() << "\n  frames "
-            << outputs.rows << ": tracking " << outputs.tracking << ", uncertain " << outputs.uncertain << ", lost "
-            << outputs.lost << "\n  wrote " << csv_path.string() << ", " << (*log)->frames_path() << ", "
+            << track_log->rows() << ": tracking " << track_log->tracking() << ", uncertain " << track_log->uncertain()
+            << ", lost " << track_log->lost() << "\n  wrote " << csv_path.string() << ", " << (*log)->frames_path() << ", "
             << (*log)->control_path() << (video ? ", " + video->path() : std::string()) << ", "
             << (in.out_dir / "summary.json").string() << "\n";
-  if (scores) {
+  if (score) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "  vs ground truth (%d frames): success AUC %.3f, precision@20px %.3f\n",
-                  scores->frames, scores->auc, scores->precision_20px);
+                  score->metrics.frames, score->metrics.auc, score->metrics.precision_20px);
     std::cout << buf;
   }
   if (!run_error.empty()) return fail(run_error + " (the outputs hold every frame up to there)");

@@ -5,7 +5,8 @@ skytrack_add_module(NAME eval
     src/metrics.cpp
     src/runner.cpp
     src/report.cpp
-  PUBLIC_DEPS skytrack::core skytrack::vision opencv_core
+    src/track_log.cpp
+  PUBLIC_DEPS skytrack::core skytrack::vision opencv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS skytrack::io opencv_imgcodecs nlohmann_json::nlohmann_json fmt::fmt
 )
 
@@ -16,4 +17,5 @@ skytrack_add_test(NAME eval_test
     test/metrics_test.cpp
     test/runner_test.cpp
     test/report_test.cpp
+    test/track_log_test.cpp
   DEPS skytrack::eval skytrack::io opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
