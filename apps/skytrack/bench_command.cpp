@@ -25,6 +25,7 @@ struct BenchCliOptions {
   std::vector<std::string> sequences;
   int max_frames = 0;
   std::string lost_box = "empty";
+  double fps = 10.0;  // frame rate the trackers are told (eval::BenchOptions::fps)
 };
 
 std::string join(const std::vector<std::string>& v, const char* sep = ",") {
@@ -47,6 +48,7 @@ std::string command_line(const BenchCliOptions& o, const std::vector<std::string
   if (!o.sequences.empty()) cmd += " --sequences " + shell_quote(join(o.sequences));
   if (o.max_frames > 0) cmd += " --max-frames " + std::to_string(o.max_frames);
   if (o.lost_box != "empty") cmd += " --lost-box " + o.lost_box;
+  if (o.fps != 10.0) cmd += " --fps " + std::to_string(o.fps);
   return cmd;
 }
 
@@ -126,6 +128,7 @@ int run_bench(const BenchCliOptions& o) {
   opt.sequence_filters = o.sequences;
   opt.max_frames = o.max_frames;
   opt.lost_box = o.lost_box == "keep" ? eval::LostBoxPolicy::kKeep : eval::LostBoxPolicy::kEmpty;
+  opt.fps = o.fps;
 
   Progress progress;
   auto result = eval::run_benchmark(registry, o.dataset, opt, std::ref(progress));
@@ -191,6 +194,11 @@ void add_bench_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--lost-box", opts->lost_box,
                   "A frame the tracker reports lost counts as no prediction (empty) or as its last box (keep)")
       ->check(CLI::IsMember({"empty", "keep"}))
+      ->capture_default_str();
+  cmd->add_option("--fps", opts->fps,
+                  "Frame rate the trackers are told: frame i is captured at i / fps s (the datasets record none; "
+                  "10 = UAV123@10fps)")
+      ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();
   cmd->callback([&run, opts] { run = [opts] { return run_bench(*opts); }; });
 }

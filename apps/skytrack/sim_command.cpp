@@ -487,7 +487,7 @@ int run_sim(const SimOptions& o) {
     }
     tracker_params = *node;
   }
-  tracker_params = closed_loop::adapt_tracker_params(o.tracker, tracker_params, *sc);
+  // (No adaptation to the video rate: a tracker turns its intervals in seconds into frames itself.)
   std::error_code ec;
   fs::create_directories(o.output, ec);
   if (ec) {

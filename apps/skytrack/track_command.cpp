@@ -358,7 +358,7 @@ int run_track(TrackOptions opt) {
 
   RunStats stats;
   Stopwatch loop_clock;
-  if (auto s = tracker->init(init_frame->image, *roi); !s)
+  if (auto s = tracker->init(init_frame->image, init_frame->t, *roi); !s)
     return fail("tracker " + opt.tracker + " cannot start on frame " + std::to_string(init_index) + ": " + s.error().message);
 
   std::optional<io::VideoWriter> video;
@@ -447,7 +447,7 @@ int run_track(TrackOptions opt) {
     Stopwatch t;
     std::optional<Result<vision::TrackOutput>> out;
     try {
-      out.emplace(tracker->update(frame.image));
+      out.emplace(tracker->update(frame.image, frame.t));
     } catch (const std::exception& e) {
       out.emplace(make_error(ErrorCode::kInternal, std::string("exception: ") + e.what()));
     }

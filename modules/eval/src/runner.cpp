@@ -102,7 +102,7 @@ std::vector<MaybeBox> predictions_of(const std::vector<FrameRecord>& frames, Los
 }
 
 TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::string& tracker, const LoadedSequence& sequence,
-                       int init_frame, LostBoxPolicy policy, const std::function<void(int, double)>& progress) {
+                       int init_frame, LostBoxPolicy policy, double fps, const std::function<void(int, double)>& progress) {
   TrackerRun run;
   run.tracker = tracker;
   const int n = static_cast<int>(sequence.frames.size());
@@ -111,6 +111,7 @@ TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::strin
     run.error = std::move(message);
     for (int i = frame; i < n; ++i) run.frames[static_cast<std::size_t>(i)] = FrameRecord{cv::Rect2d(), 0.0, FrameState::kError, 0.0};
   };
+  const auto t_capture = [fps](int i) { return Timestamp::from_seconds(static_cast<double>(i) / fps); };
   const auto frame_name = [&](int i) {
     return "frame " + std::to_string(i) + " (" + sequence.frame_names[static_cast<std::size_t>(i)] + ")";
   };
@@ -129,7 +130,7 @@ TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::strin
       Status init_status;
       const auto t0 = Clock::now();
       try {
-        init_status = trk->init(sequence.frames[static_cast<std::size_t>(init_frame)], init_box);
+        init_status = trk->init(sequence.frames[static_cast<std::size_t>(init_frame)], t_capture(init_frame), init_box);
       } catch (const std::exception& e) {
         init_status = make_error(ErrorCode::kInternal, std::string("exception: ") + e.what());
       }
@@ -143,7 +144,7 @@ TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::strin
           Result<vision::TrackOutput> out = make_error(ErrorCode::kInternal, "not run");
           const auto t1 = Clock::now();
           try {
-            out = trk->update(sequence.frames[static_cast<std::size_t>(i)]);
+            out = trk->update(sequence.frames[static_cast<std::size_t>(i)], t_capture(i));
           } catch (const std::exception& e) {
             out = make_error(ErrorCode::kInternal, std::string("exception: ") + e.what());
           }
@@ -290,7 +291,7 @@ Result<BenchResult> run_benchmark(const vision::TrackerRegistry& registry, const
               tev.running_fps = fps;
               progress(tev);
             };
-            seq.runs.push_back(run_tracker(registry, name, *loaded, seq.init_frame, options.lost_box, cb));
+            seq.runs.push_back(run_tracker(registry, name, *loaded, seq.init_frame, options.lost_box, options.fps, cb));
             if (progress) {
               tev.kind = ProgressEvent::Kind::kTrackerDone;
               tev.frame = seq.frames;

@@ -20,14 +20,15 @@ class ScriptedTracker final : public vision::Tracker {
   ScriptedTracker(std::string name, Script script, bool fail_init = false)
       : name_(std::move(name)), script_(std::move(script)), fail_init_(fail_init) {}
   [[nodiscard]] std::string name() const override { return name_; }
-  Status init(const cv::Mat& frame, const cv::Rect2d& box) override {
+  Status init(const cv::Mat& frame, Timestamp /*t_capture*/, const cv::Rect2d& box) override {
     if (fail_init_) return make_error(ErrorCode::kInvalidArgument, "scripted init failure");
     if (auto s = vision::validate_init(frame, box); !s) return s;
     init_box_ = box;
     updates_ = 0;
     return {};
   }
-  Result<vision::TrackOutput> update(const cv::Mat& frame) override {
+  Result<vision::TrackOutput> update(const cv::Mat& frame, Timestamp /*t_capture*/,
+                                     const std::optional<vision::TrackHint>& /*prior*/ = std::nullopt) override {
     if (auto s = vision::validate_frame(frame); !s) return s.error();
     return script_(updates_++, init_box_);
   }
@@ -272,25 +273,33 @@ TEST(RunTracker, EveryTrackerSeesTheSameDecodedFrames) {
                     public:
                      explicit Recorder(std::vector<const uchar*>* s) : s_(s) {}
                      [[nodiscard]] std::string name() const override { return "recorder"; }
-                     Status init(const cv::Mat& f, const cv::Rect2d& b) override {
+                     Status init(const cv::Mat& f, Timestamp t, const cv::Rect2d& b) override {
                        s_->push_back(f.data);
+                       times_.push_back(t);
                        box_ = b;
                        return {};
                      }
-                     Result<vision::TrackOutput> update(const cv::Mat& f) override {
+                     Result<vision::TrackOutput> update(const cv::Mat& f, Timestamp t,
+                                                        const std::optional<vision::TrackHint>& prior = std::nullopt) override {
                        s_->push_back(f.data);
+                       times_.push_back(t);
+                       // The benchmark runs a tracker as the closed loop does, minus the prior: frame
+                       // i at i / fps s.
+                       if (prior || t != Timestamp::from_ns(static_cast<int64_t>(times_.size() - 1) * 100'000'000))
+                         return make_error(ErrorCode::kInternal, "unexpected prior or capture time");
                        return out(box_);
                      }
 
                     private:
+                     std::vector<Timestamp> times_;
                      std::vector<const uchar*>* s_;
                      cv::Rect2d box_;
                    };
                    return std::unique_ptr<vision::Tracker>(std::make_unique<Recorder>(seen));
                  }).ok());
   }
-  run_tracker(r, "a", *seq, 0, LostBoxPolicy::kEmpty);
-  run_tracker(r, "b", *seq, 0, LostBoxPolicy::kEmpty);
+  EXPECT_FALSE(run_tracker(r, "a", *seq, 0, LostBoxPolicy::kEmpty, 10.0).error);
+  EXPECT_FALSE(run_tracker(r, "b", *seq, 0, LostBoxPolicy::kEmpty, 10.0).error);
   ASSERT_EQ(seen_a.size(), 4u);
   EXPECT_EQ(seen_a, seen_b);
   for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(seen_a[i], seq->frames[i].data);

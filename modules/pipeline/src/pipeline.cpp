@@ -107,7 +107,7 @@ Status Pipeline::measure(const FrameInput& frame, const Vec2& uv_px, double nois
 }
 
 Status Pipeline::select_target(const FrameInput& frame, const cv::Rect2d& box_px) {
-  if (auto st = tracker_->init(frame.image, box_px); !st) return st;
+  if (auto st = tracker_->init(frame.image, frame.t_capture, box_px); !st) return st;
   phase_ = TrackPhase::kTracking;
   have_frame_ = true;
   last_frame_t_ = frame.t_capture;
@@ -210,10 +210,8 @@ Result<FrameOutput> Pipeline::process_frame(const FrameInput& frame, Timestamp t
   have_frame_ = true;
   last_frame_t_ = frame.t_capture;
 
-  if (params_.hint_tracker) {
-    if (auto hint = tracker_hint(frame)) tracker_->hint_next(*hint);
-  }
-  auto track = tracker_->update(frame.image);
+  const std::optional<vision::TrackHint> prior = params_.hint_tracker ? tracker_hint(frame) : std::nullopt;
+  auto track = tracker_->update(frame.image, frame.t_capture, prior);
   if (!track) return track.error();
   FrameOutput out;
   out.t_capture = frame.t_capture;

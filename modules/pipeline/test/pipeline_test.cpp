@@ -21,23 +21,27 @@ class ScriptedTracker final : public vision::Tracker {
  public:
   explicit ScriptedTracker(std::deque<TrackOutput>* script, std::vector<vision::TrackHint>* hints = nullptr)
       : script_(script), hints_(hints) {}
-  void hint_next(const vision::TrackHint& hint) override { hint_ = hint; }
   [[nodiscard]] std::string name() const override { return "scripted"; }
-  Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override { return vision::validate_init(frame, box_px); }
-  Result<TrackOutput> update(const cv::Mat& frame) override {
+  Status init(const cv::Mat& frame, Timestamp t_capture, const cv::Rect2d& box_px) override {
+    last_t_ = t_capture;
+    return vision::validate_init(frame, box_px);
+  }
+  Result<TrackOutput> update(const cv::Mat& frame, Timestamp t_capture,
+                             const std::optional<vision::TrackHint>& prior = std::nullopt) override {
     if (auto st = vision::validate_frame(frame); !st) return st.error();
+    if (t_capture <= last_t_) return make_error(ErrorCode::kInvalidArgument, "frame times must increase");
+    last_t_ = t_capture;
     if (script_->empty()) return make_error(ErrorCode::kFailedPrecondition, "script empty");
     TrackOutput out = script_->front();
     if (script_->size() > 1) script_->pop_front();
-    if (hints_) hints_->push_back(hint_);  // the hint this frame came with (empty if none)
-    hint_ = {};
+    if (hints_) hints_->push_back(prior.value_or(vision::TrackHint{}));  // the prior this frame came with (empty if none)
     return out;
   }
 
  private:
   std::deque<TrackOutput>* script_;
   std::vector<vision::TrackHint>* hints_;
-  vision::TrackHint hint_;
+  Timestamp last_t_;
 };
 
 struct Scene {

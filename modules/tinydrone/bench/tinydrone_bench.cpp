@@ -55,18 +55,20 @@ void run_tracker(benchmark::State& state, const std::string& name) {
   }
   const Clip& clip = clip_720p();
   std::size_t k = 1;
-  if (!(*tracker)->init(clip.frames[0], clip.init_box)) {
+  int64_t tick = 0;  // frames given so far, at 30 Hz: the capture times go on increasing over restarts
+  const auto t = [&tick] { return skytrack::Timestamp::from_ns(tick++ * 1'000'000'000 / 30); };
+  if (!(*tracker)->init(clip.frames[0], t(), clip.init_box)) {
     state.SkipWithError("init failed");
     return;
   }
   for (auto _ : state) {
     if (k == clip.frames.size()) {
       state.PauseTiming();
-      (void)(*tracker)->init(clip.frames[0], clip.init_box);
+      (void)(*tracker)->init(clip.frames[0], t(), clip.init_box);
       k = 1;
       state.ResumeTiming();
     }
-    auto out = (*tracker)->update(clip.frames[k++]);
+    auto out = (*tracker)->update(clip.frames[k++], t());
     benchmark::DoNotOptimize(out);
   }
   state.SetItemsProcessed(state.iterations());  // items/s = frames per second

@@ -33,12 +33,12 @@ Result<std::unique_ptr<TinyDroneKcfTracker>> TinyDroneKcfTracker::create(const T
   return std::make_unique<TinyDroneKcfTracker>(params, std::move(name));
 }
 
-Status TinyDroneKcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
+Status TinyDroneKcfTracker::init(const cv::Mat& frame, Timestamp t_capture, const cv::Rect2d& box) {
   if (auto s = vision::validate_init(frame, box); !s) return s;
   const cv::Mat grey = to_grey(frame);
   if (params_.use_kcf) {
     kcf_ = std::make_unique<vision::KcfTracker>(params_.kcf, name_ + ":kcf");
-    if (auto s = kcf_->init(frame, box); !s) return s;
+    if (auto s = kcf_->init(frame, t_capture, box); !s) return s;
   }
   (void)optical_flow_.init(grey, box);  // a box without corners leaves it empty, which the consensus handles
   histogram_ready_ = params_.use_histogram && histogram_.init(grey, box).ok();
@@ -77,18 +77,19 @@ void TinyDroneKcfTracker::maintain(const cv::Mat& grey, const ConsensusResult& r
   }
 }
 
-Result<vision::TrackOutput> TinyDroneKcfTracker::update(const cv::Mat& frame) {
+Result<vision::TrackOutput> TinyDroneKcfTracker::update(const cv::Mat& frame, Timestamp t_capture,
+                                                        const std::optional<vision::TrackHint>& /*prior*/) {
   if (!initialized_) return make_error(ErrorCode::kFailedPrecondition, name_ + ": update() before init()");
   if (auto s = vision::validate_frame(frame); !s) return s.error();
   const cv::Mat grey = to_grey(frame);
   ++frames_;
-  if (lost_) return update_lost(frame, grey);
+  if (lost_) return update_lost(frame, t_capture, grey);
 
   trace_ = {};
   trace_.predicted_px = params_.use_predictor ? predictor_.predict() : last_output_;
   vision::TrackStatus kcf_status = vision::TrackStatus::kLost;
   if (kcf_) {
-    auto k = kcf_->update(frame);
+    auto k = kcf_->update(frame, t_capture);
     if (!k) return k.error();
     kcf_status = k->status;
     if (k->status != vision::TrackStatus::kLost) trace_.kcf = k->box_px;
@@ -116,7 +117,7 @@ Result<vision::TrackOutput> TinyDroneKcfTracker::update(const cv::Mat& frame) {
     r.threshold_px = thr;
     consensus_.reset();
     if (overrule) {
-      (void)kcf_->init(frame, r.output_px);  // a box mostly outside the image cannot be learnt: KCF keeps its state
+      (void)kcf_->init(frame, t_capture, r.output_px);  // a box mostly outside the image cannot be learnt: KCF keeps its state
       kcf_dissent_run_ = 0;
     }
   } else {
@@ -165,13 +166,13 @@ Result<vision::TrackOutput> TinyDroneKcfTracker::update(const cv::Mat& frame) {
   return out;
 }
 
-Result<vision::TrackOutput> TinyDroneKcfTracker::update_lost(const cv::Mat& frame, const cv::Mat& grey) {
+Result<vision::TrackOutput> TinyDroneKcfTracker::update_lost(const cv::Mat& frame, Timestamp t_capture, const cv::Mat& grey) {
   trace_ = {};
   trace_.lost_mode = true;
   trace_.predicted_px = last_confirmed_;  // the last place the target was seen
   vision::TrackStatus kcf_status = vision::TrackStatus::kLost;
   if (kcf_) {
-    auto k = kcf_->update(frame);  // KCF's own re-detection runs while it reports lost
+    auto k = kcf_->update(frame, t_capture);  // KCF's own re-detection runs while it reports lost
     if (!k) return k.error();
     kcf_status = k->status;
     if (k->status != vision::TrackStatus::kLost) trace_.kcf = k->box_px;

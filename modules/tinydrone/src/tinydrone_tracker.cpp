@@ -38,7 +38,7 @@ void TinyDroneTracker::restart(const cv::Mat& grey, const cv::Rect2d& box) {
   last_output_ = box;
 }
 
-Status TinyDroneTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
+Status TinyDroneTracker::init(const cv::Mat& frame, Timestamp /*t_capture*/, const cv::Rect2d& box) {
   if (auto s = vision::validate_init(frame, box); !s) return s;
   const cv::Mat grey = to_grey(frame);
   histogram_ready_ = false;
@@ -48,7 +48,8 @@ Status TinyDroneTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   return {};
 }
 
-Result<vision::TrackOutput> TinyDroneTracker::update(const cv::Mat& frame) {
+Result<vision::TrackOutput> TinyDroneTracker::update(const cv::Mat& frame, Timestamp /*t_capture*/,
+                                                     const std::optional<vision::TrackHint>& /*prior*/) {
   if (!initialized_) return make_error(ErrorCode::kFailedPrecondition, name_ + ": update() before init()");
   if (auto s = vision::validate_frame(frame); !s) return s.error();
   const cv::Mat grey = to_grey(frame);

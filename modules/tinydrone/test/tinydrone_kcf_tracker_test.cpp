@@ -11,13 +11,20 @@ using testing::iou;
 using testing::SceneParams;
 using testing::SyntheticScene;
 
+// Capture times for the frames a test gives its trackers: 10 fps, one frame later at each call, so
+// that they increase over every init() and update() of the test program.
+Timestamp next_t() {
+  static int64_t frame = 0;
+  return Timestamp::from_ns(++frame * 100'000'000);
+}
+
 TEST(TinyDroneKcfTracker, FollowsTheBlobOnKcfWithTheOthersAgreeing) {
   const SyntheticScene scene(SceneParams{});
   TinyDroneKcfTracker t;
-  ASSERT_TRUE(t.init(scene.frame(0), scene.truth(0)).ok());
+  ASSERT_TRUE(t.init(scene.frame(0), next_t(), scene.truth(0)).ok());
   int from_kcf = 0;
   for (int k = 1; k <= 100; ++k) {
-    auto out = t.update(scene.frame(k));
+    auto out = t.update(scene.frame(k), next_t());
     ASSERT_TRUE(out.ok());
     EXPECT_GT(iou(out->box_px, scene.truth(k)), 0.6) << "frame " << k;
     EXPECT_LT(centre_distance_px(out->box_px, scene.truth(k)), 1.0) << "frame " << k;
@@ -33,12 +40,12 @@ TEST(TinyDroneKcfTracker, FollowsTheBlobOnKcfWithTheOthersAgreeing) {
 // declares the target lost and stays so while it is absent, and re-acquires it when it returns.
 void check_dropout(TinyDroneKcfTracker& t, const char* what) {
   const SyntheticScene scene(SceneParams{});
-  ASSERT_TRUE(t.init(scene.frame(0), scene.truth(0)).ok());
+  ASSERT_TRUE(t.init(scene.frame(0), next_t(), scene.truth(0)).ok());
   const int begin = 30, end = 70, frames = 100;
   int lost_from = -1, back_at = -1;
   for (int k = 1; k <= frames; ++k) {
     const bool visible = k < begin || k >= end;
-    auto out = t.update(scene.frame(k, visible));
+    auto out = t.update(scene.frame(k, visible), next_t());
     ASSERT_TRUE(out.ok());
     if (k < begin) {
       EXPECT_EQ(out->status, vision::TrackStatus::kTracking) << what << " frame " << k;
@@ -88,7 +95,7 @@ TEST(TinyDroneKcfTracker, RegistryVariantsAndParameterErrors) {
   ASSERT_FALSE(unknown.ok());
   EXPECT_NE(unknown.error().message.find("refinement.beta"), std::string::npos);
   TinyDroneKcfTracker t;
-  EXPECT_FALSE(t.update(cv::Mat(50, 50, CV_8UC3, cv::Scalar::all(0))).ok());
+  EXPECT_FALSE(t.update(cv::Mat(50, 50, CV_8UC3, cv::Scalar::all(0)), next_t()).ok());
 }
 
 }  // namespace

@@ -16,6 +16,13 @@ using testing::iou;
 using testing::SceneParams;
 using testing::SyntheticScene;
 
+// Capture times for the frames a test gives its trackers: 10 fps, one frame later at each call, so
+// that they increase over every init() and update() of the test program.
+Timestamp next_t() {
+  static int64_t frame = 0;
+  return Timestamp::from_ns(++frame * 100'000'000);
+}
+
 struct SequenceRun {
   std::vector<vision::TrackOutput> outputs;       // index k - 1 for frame k
   std::vector<FrameworkTrace> traces;
@@ -24,10 +31,10 @@ struct SequenceRun {
 
 SequenceRun run(TinyDroneTracker& t, const SyntheticScene& scene, int frames, int dropout_begin = -1, int dropout_end = -1) {
   SequenceRun r;
-  EXPECT_TRUE(t.init(scene.frame(0), scene.truth(0)).ok());
+  EXPECT_TRUE(t.init(scene.frame(0), next_t(), scene.truth(0)).ok());
   for (int k = 1; k <= frames; ++k) {
     const bool visible = k < dropout_begin || k >= dropout_end;
-    auto out = t.update(scene.frame(k, visible));
+    auto out = t.update(scene.frame(k, visible), next_t());
     EXPECT_TRUE(out.ok());
     r.outputs.push_back(*out);
     r.traces.push_back(t.last_trace());
@@ -135,9 +142,9 @@ TEST(TinyDroneTracker, AblationsBehaveAsNamed) {
     ASSERT_TRUE(t.ok()) << n;
     EXPECT_EQ((*t)->name(), n);
     const SyntheticScene scene(SceneParams{});
-    ASSERT_TRUE((*t)->init(scene.frame(0), scene.truth(0)).ok());
+    ASSERT_TRUE((*t)->init(scene.frame(0), next_t(), scene.truth(0)).ok());
     for (int k = 1; k <= 30; ++k) {
-      auto out = (*t)->update(scene.frame(k));
+      auto out = (*t)->update(scene.frame(k), next_t());
       ASSERT_TRUE(out.ok()) << n;
       EXPECT_GT(iou(out->box_px, scene.truth(k)), 0.6) << n << " frame " << k;
     }
@@ -169,16 +176,16 @@ TEST(TinyDroneTracker, ParametersAreValidatedAndOverridable) {
 
 TEST(TinyDroneTracker, RejectsBadUseAndAcceptsGreyFrames) {
   TinyDroneTracker t;
-  EXPECT_FALSE(t.update(cv::Mat(100, 100, CV_8UC3, cv::Scalar::all(0))).ok());  // before init
-  EXPECT_FALSE(t.init(cv::Mat(), {1, 1, 5, 5}).ok());
-  EXPECT_FALSE(t.init(cv::Mat(100, 100, CV_8UC3), {200, 1, 5, 5}).ok());
+  EXPECT_FALSE(t.update(cv::Mat(100, 100, CV_8UC3, cv::Scalar::all(0)), next_t()).ok());  // before init
+  EXPECT_FALSE(t.init(cv::Mat(), next_t(), {1, 1, 5, 5}).ok());
+  EXPECT_FALSE(t.init(cv::Mat(100, 100, CV_8UC3), next_t(), {200, 1, 5, 5}).ok());
   SceneParams sp;
   sp.colour = false;
   const SyntheticScene scene(sp);
-  ASSERT_TRUE(t.init(scene.frame(0), scene.truth(0)).ok());
-  EXPECT_FALSE(t.update(cv::Mat(100, 100, CV_16UC1)).ok());
+  ASSERT_TRUE(t.init(scene.frame(0), next_t(), scene.truth(0)).ok());
+  EXPECT_FALSE(t.update(cv::Mat(100, 100, CV_16UC1), next_t()).ok());
   for (int k = 1; k <= 20; ++k) {
-    auto out = t.update(scene.frame(k));
+    auto out = t.update(scene.frame(k), next_t());
     ASSERT_TRUE(out.ok());
     EXPECT_GT(iou(out->box_px, scene.truth(k)), 0.6);
   }

@@ -94,7 +94,7 @@ double KcfTracker::visible_fraction(const cv::Rect2d& box, cv::Size image) const
   return area > 0.0 ? (box & cv::Rect2d(0, 0, image.width, image.height)).area() / area : 0.0;
 }
 
-Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
+Status KcfTracker::init(const cv::Mat& frame, Timestamp t_capture, const cv::Rect2d& box) {
   if (auto s = validate_init(frame, box); !s) return s;
   initialised_ = false;
   target0_px_ = box.size();
@@ -165,6 +165,8 @@ Status KcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
   low_evidence_frames_ = 0;
   reference_peak_ = 0.0;
   hint_ = {};
+  last_t_ = t_capture;
+  frame_period_ = Duration(0);
   search_centre_px_ = centre_px_;
   sweep_index_ = 0;
   scale_cycle_ = 0;
@@ -434,7 +436,7 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   motion_ = {};
   // On the frames in between, the detector neither detects nor remembers: its next difference (and the
   // camera motion carried below) spans them.
-  if (lost_frames_ % params_.redetect_motion_interval_frames == 0) {
+  if (lost_frames_ % frames_in(params_.redetect_motion_interval_s) == 0) {
     if (auto det = detector_.detect(frame); det) motion_ = std::move(*det);
   }
   // Carry the last known position (and a candidate being confirmed) along with the camera's image motion.
@@ -541,9 +543,16 @@ bool KcfTracker::redetect(const cv::Mat& frame, TrackOutput& out) {
   return false;
 }
 
-Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
+Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture, const std::optional<TrackHint>& prior) {
   if (!initialised_) return make_error(ErrorCode::kFailedPrecondition, name_ + ": update() before init()");
   if (auto s = validate_frame(frame); !s) return s.error();
+  if (t_capture <= last_t_)
+    return make_error(ErrorCode::kInvalidArgument, name_ + ": frame captured at " + std::to_string(t_capture.seconds()) +
+                                                       " s is not after the previous one (" + std::to_string(last_t_.seconds()) + " s)");
+  const Duration gap = t_capture - last_t_;
+  if (frame_period_.count() == 0 || gap < frame_period_) frame_period_ = gap;
+  last_t_ = t_capture;
+  hint_ = prior.value_or(TrackHint{});
   TrackOutput out;
   bool detector_fed = false;
   if (!lost_) {
@@ -598,7 +607,8 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
       const bool uncertain = d.peak < params_.uncertain_threshold || hold;
       out.status = uncertain ? TrackStatus::kUncertain : TrackStatus::kTracking;
       const double rate = hold ? 0.0 : params_.interp_factor * (uncertain ? params_.uncertain_learning_factor : 1.0);
-      const bool scale_frame = params_.scale_adaptation && ++scale_phase_ >= params_.scale_interval_frames;
+      const int scale_every = frames_in(params_.scale_interval_s);
+      const bool scale_frame = params_.scale_adaptation && ++scale_phase_ >= scale_every;
       if (scale_frame) scale_phase_ = 0;
       if (scale_frame && !uncertain) {
         const double f = scale_filter_.estimate(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_));
@@ -619,7 +629,7 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
         }
         if (scale_frame)
           scale_filter_.update(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_),
-                               params_.scale_interval_frames);
+                               scale_every);
       }
       last_box_px_ = box_at(centre_px_, scale_);
       out.box_px = last_box_px_;
@@ -646,6 +656,14 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame) {
   }
   hint_ = {};
   return out;
+}
+
+int KcfTracker::frames_in(double interval_s) const {
+  if (interval_s <= 0.0 || frame_period_.count() <= 0) return 1;
+  // The 1e-6 absorbs the rounding of timestamps to whole nanoseconds (a 30 Hz clock's gaps alternate
+  // between 33333333 and 33333334 ns) and of the interval to a decimal.
+  const double frames = interval_s / to_seconds(frame_period_) + 1e-6;
+  return std::max(1, int(std::min(frames, 1e6)));
 }
 
 bool KcfTracker::colour_checks_active() const {
@@ -700,6 +718,10 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   onboard["colour_recentre_weight"] = 0.15;
   onboard["keep_reference_peak"] = true;
   onboard["redetect_confirm_frames"] = 3;
+  // The scale filter and, while lost, the moving-object detector at least every 1/15 s: every second
+  // frame of the 30 Hz closed loop (the larger part of the cost), every frame at 10 fps.
+  onboard["scale_interval_s"] = 1.0 / 15.0;
+  onboard["redetect_motion_interval_s"] = 1.0 / 15.0;
   // Rings two target sizes apart: the window spans 2.5 (1 + padding), so they still cover the plane,
   // and the same windows reach twice as far. A small target that walked on while the estimate went
   // stale (seed 10 of the default scenario: 8 x 22 px, 150-230 px from its last place) is found.
@@ -711,7 +733,8 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   (void)registry.add("kcf-onboard",
                      "kcf for the onboard closed loop (skytrack sim's default): also re-centres the box on the target's "
                      "colours and keeps the occlusion check's reference peak through a re-detection, which stop the "
-                     "drift after partial occlusions, confirms a re-detection over 3 frames and searches twice as far; "
+                     "drift after partial occlusions, confirms a re-detection over 3 frames and searches twice as far, "
+                     "and runs its scale filter and motion detector at 15 Hz; "
                      "below kcf on the real sequences (docs/BENCHMARKS.md)",
                      make("kcf-onboard", onboard));
   YAML::Node paper(YAML::NodeType::Map);

@@ -15,7 +15,7 @@ class OpenCvTracker final : public Tracker {
 
   [[nodiscard]] std::string name() const override { return name_; }
 
-  Status init(const cv::Mat& frame, const cv::Rect2d& box) override {
+  Status init(const cv::Mat& frame, Timestamp /*t_capture*/, const cv::Rect2d& box) override {
     if (auto s = validate_init(frame, box); !s) return s;
     // OpenCV's trackers take integer boxes clipped to the image.
     const cv::Rect ibox = cv::Rect(cv::Rect2d(std::round(box.x), std::round(box.y), std::max(1.0, std::round(box.width)),
@@ -32,7 +32,8 @@ class OpenCvTracker final : public Tracker {
     return {};
   }
 
-  Result<TrackOutput> update(const cv::Mat& frame) override {
+  Result<TrackOutput> update(const cv::Mat& frame, Timestamp /*t_capture*/,
+                             const std::optional<TrackHint>& /*prior*/ = std::nullopt) override {
     if (!tracker_) return make_error(ErrorCode::kFailedPrecondition, name_ + ": update() before init()");
     if (auto s = validate_frame(frame); !s) return s.error();
     TrackOutput out;

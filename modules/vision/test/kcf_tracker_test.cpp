@@ -17,6 +17,16 @@
 namespace skytrack::vision {
 namespace {
 
+// Capture times for the frames a test gives its trackers: 10 fps, one frame later at each call, so
+// that they increase over every init() and update() of the test program.
+Timestamp next_t() {
+  static int64_t frame = 0;
+  return Timestamp::from_ns(++frame * 100'000'000);
+}
+
+// Frame k of a 30 Hz clock, as the simulator stamps its captures.
+Timestamp at_30hz(int64_t k) { return Timestamp::from_ns(std::llround(static_cast<double>(k) * 1e9 / 30.0)); }
+
 cv::Mat texture(cv::Size size, uint64_t seed, double blur_sigma, double contrast) {
   Rng rng(seed, "texture");
   cv::Mat noise(size, CV_32F);
@@ -62,12 +72,12 @@ TEST(KcfTracker, SubPixelAccuracyOnTranslatedPattern) {
   const cv::Rect box(180, 130, 40, 32);
   const cv::Mat base = scene_with_object({400, 300}, box, 10);
   KcfTracker kcf;
-  ASSERT_TRUE(kcf.init(base, box).ok());
+  ASSERT_TRUE(kcf.init(base, next_t(), box).ok());
   double max_err = 0, sum_err = 0;
   int n = 0;
   for (int k = 1; k <= 20; ++k) {
     const cv::Point2d shift(0.37 * k, -0.23 * k);  // sub-pixel steps: never a whole pixel or cell
-    auto r = kcf.update(warp(base, 1.0, {0, 0}, shift));
+    auto r = kcf.update(warp(base, 1.0, {0, 0}, shift), next_t());
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(r->status, TrackStatus::kTracking) << "frame " << k;
     const cv::Point2d truth = centre_of(box) + shift;
@@ -85,11 +95,11 @@ TEST(KcfTracker, SubPixelAccuracyOnTinyUpsampledTarget) {
   const cv::Rect box(150, 120, 10, 8);
   const cv::Mat base = scene_with_object({320, 256}, box, 20);
   KcfTracker kcf;
-  ASSERT_TRUE(kcf.init(base, box).ok());
+  ASSERT_TRUE(kcf.init(base, next_t(), box).ok());
   double max_err = 0;
   for (int k = 1; k <= 20; ++k) {
     const cv::Point2d shift(-0.31 * k, 0.17 * k);
-    auto r = kcf.update(warp(base, 1.0, {0, 0}, shift));
+    auto r = kcf.update(warp(base, 1.0, {0, 0}, shift), next_t());
     ASSERT_TRUE(r.ok());
     EXPECT_NE(r->status, TrackStatus::kLost) << "frame " << k;
     max_err = std::max(max_err, cv::norm(centre_of(r->box_px) - (centre_of(box) + shift)));
@@ -97,18 +107,19 @@ TEST(KcfTracker, SubPixelAccuracyOnTinyUpsampledTarget) {
   EXPECT_LT(max_err, 0.5);
 }
 
-void check_scale(double step, int interval = 1) {
+// At 30 Hz.
+void check_scale(double step, double interval_s = 0.0) {
   const cv::Rect box(170, 120, 60, 48);
   const cv::Mat base = scene_with_object({400, 300}, box, 30);
   const cv::Point2d c = centre_of(box);
   KcfParams p;
-  p.scale_interval_frames = interval;
+  p.scale_interval_s = interval_s;
   KcfTracker kcf(p);
-  ASSERT_TRUE(kcf.init(base, box).ok());
+  ASSERT_TRUE(kcf.init(base, at_30hz(0), box).ok());
   double s = 1.0;
   for (int k = 1; k <= 25; ++k) {
     s *= step;
-    auto r = kcf.update(warp(base, s, c, {0.2 * k, 0.1 * k}));
+    auto r = kcf.update(warp(base, s, c, {0.2 * k, 0.1 * k}), at_30hz(k));
     ASSERT_TRUE(r.ok());
     ASSERT_NE(r->status, TrackStatus::kLost) << "frame " << k;
     EXPECT_LT(cv::norm(centre_of(r->box_px) - (c + cv::Point2d(0.2 * k, 0.1 * k))), 1.0) << "frame " << k;
@@ -118,10 +129,68 @@ void check_scale(double step, int interval = 1) {
 
 TEST(KcfTracker, ScaleEstimateOnGrowingPattern) { check_scale(1.01); }
 TEST(KcfTracker, ScaleEstimateOnShrinkingPattern) { check_scale(1.0 / 1.01); }
-// kcf-onboard's scale filter runs every second frame (25 frames: the last frame, odd, has no estimate).
+// kcf-onboard's scale filter runs every 1/15 s, every second frame at 30 Hz (25 frames: the last
+// frame, odd, has no estimate).
 TEST(KcfTracker, ScaleEstimateEverySecondFrame) {
-  check_scale(1.01, 2);
-  check_scale(1.0 / 1.01, 2);
+  check_scale(1.01, 1.0 / 15.0);
+  check_scale(1.0 / 1.01, 1.0 / 15.0);
+}
+
+// The scale interval in seconds, on the frames the old count of frames chose: at 30 Hz with 1/15 s
+// the 2nd, 4th, ... tracked frame after init, at 10 fps every frame, and the count goes on in
+// delivered frames over a dropped one (frame 5 is never given).
+TEST(KcfTracker, ScaleIntervalInSecondsPicksWholeFramesAtTheMeasuredRate) {
+  const cv::Rect box(170, 120, 60, 48);
+  const cv::Mat base = scene_with_object({400, 300}, box, 30);
+  const cv::Point2d c = centre_of(box);
+  struct Case {
+    double hz;
+    double interval_s;
+    std::vector<int> delivered;  // frame numbers given to update() (init: frame 0)
+    std::vector<int> scale_frames;  // those on which the scale filter ran
+  };
+  const std::vector<Case> cases = {
+      {30.0, 1.0 / 15.0, {1, 2, 3, 4, 5, 6, 7, 8}, {2, 4, 6, 8}},
+      {30.0, 0.0667, {1, 2, 3, 4, 6, 7, 8, 9}, {2, 4, 7, 9}},   // a drop: still every second frame given
+      {30.0, 0.1, {1, 2, 3, 4, 5, 6, 7, 8}, {3, 6}},             // floor(0.1 x 30) = 3
+      {25.0, 1.0 / 15.0, {1, 2, 3, 4}, {1, 2, 3, 4}},            // floor(25 / 15) = 1, as the closed loop gave
+      {10.0, 1.0 / 15.0, {1, 2, 3, 4}, {1, 2, 3, 4}},            // the benchmark's 10 fps: every frame
+      {30.0, 0.0, {1, 2, 3}, {1, 2, 3}},                         // kcf: every frame
+  };
+  for (const Case& tc : cases) {
+    SCOPED_TRACE("hz " + std::to_string(tc.hz) + ", interval " + std::to_string(tc.interval_s) + " s");
+    KcfParams p;
+    p.scale_interval_s = tc.interval_s;
+    KcfTracker kcf(p);
+    auto t = [&](int k) { return Timestamp::from_ns(std::llround(k * 1e9 / tc.hz)); };
+    ASSERT_TRUE(kcf.init(base, t(0), box).ok());
+    std::vector<int> ran;
+    double s = 1.0, last_scale = kcf.scale();
+    for (const int k : tc.delivered) {
+      s = std::pow(1.02, k);
+      auto r = kcf.update(warp(base, s, c, {0.0, 0.0}), t(k));
+      ASSERT_TRUE(r.ok());
+      ASSERT_EQ(r->status, TrackStatus::kTracking) << "frame " << k;
+      if (kcf.scale() != last_scale) ran.push_back(k);  // the pattern grows every frame: each run moves the scale
+      last_scale = kcf.scale();
+    }
+    EXPECT_EQ(ran, tc.scale_frames);
+    EXPECT_NEAR(to_seconds(kcf.frame_period()), 1.0 / tc.hz, 1e-8);
+  }
+}
+
+TEST(KcfTracker, CaptureTimesMustIncrease) {
+  const cv::Rect box(170, 120, 60, 48);
+  const cv::Mat base = scene_with_object({400, 300}, box, 30);
+  KcfTracker kcf;
+  ASSERT_TRUE(kcf.init(base, at_30hz(5), box).ok());
+  EXPECT_FALSE(kcf.update(base, at_30hz(5)).ok());
+  EXPECT_FALSE(kcf.update(base, at_30hz(4)).ok());
+  EXPECT_TRUE(kcf.update(base, at_30hz(6)).ok());
+  EXPECT_FALSE(kcf.update(base, at_30hz(6)).ok());
+  // A new init starts a new clock.
+  ASSERT_TRUE(kcf.init(base, at_30hz(0), box).ok());
+  EXPECT_TRUE(kcf.update(base, at_30hz(1)).ok());
 }
 
 TEST(KcfTracker, DetectionSampleTrainingTracksScaleAndPositionAsFreshSamples) {
@@ -134,12 +203,12 @@ TEST(KcfTracker, DetectionSampleTrainingTracksScaleAndPositionAsFreshSamples) {
     KcfParams p;
     p.train_on_detection_sample = reuse;
     KcfTracker kcf(p);
-    ASSERT_TRUE(kcf.init(base, box).ok());
+    ASSERT_TRUE(kcf.init(base, next_t(), box).ok());
     double s = 1.0, max_err = 0.0;
     for (int k = 1; k <= 30; ++k) {
       s *= 1.008;
       const cv::Point2d t(0.7 * k, -0.4 * k);
-      auto r = kcf.update(warp(base, s, c, t));
+      auto r = kcf.update(warp(base, s, c, t), next_t());
       ASSERT_TRUE(r.ok());
       ASSERT_EQ(r->status, TrackStatus::kTracking) << "reuse " << reuse << " frame " << k;
       max_err = std::max(max_err, cv::norm(centre_of(r->box_px) - (c + t)));
@@ -161,11 +230,11 @@ TEST(KcfTracker, FullOcclusionIsLostAndTheBoxDoesNotDrift) {
     return f;
   };
   KcfTracker kcf;
-  ASSERT_TRUE(kcf.init(frame(0, false), cv::Rect2d(150, 120, 36, 30)).ok());
+  ASSERT_TRUE(kcf.init(frame(0, false), next_t(), cv::Rect2d(150, 120, 36, 30)).ok());
   cv::Rect2d last_tracked;
   double last_peak = 0.0;
   for (int k = 1; k < 20; ++k) {
-    auto r = kcf.update(frame(k, false));
+    auto r = kcf.update(frame(k, false), next_t());
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(r->status, TrackStatus::kTracking);
     EXPECT_LT(cv::norm(centre_of(r->box_px) - cv::Point2d(150 + k / 2 + 18, 135)), 3.0) << "frame " << k;
@@ -174,7 +243,7 @@ TEST(KcfTracker, FullOcclusionIsLostAndTheBoxDoesNotDrift) {
   }
   std::optional<cv::Rect2d> lost_box;
   for (int k = 20; k < 40; ++k) {
-    auto r = kcf.update(frame(k, true));
+    auto r = kcf.update(frame(k, true), next_t());
     ASSERT_TRUE(r.ok());
     if (k == 20) {
       EXPECT_EQ(r->status, TrackStatus::kLost) << "the target vanished under the occluder";
@@ -206,9 +275,9 @@ TEST(KcfTracker, PaperThresholdAloneDetectsAFullOcclusion) {
   KcfParams p;
   p.relative_loss_factor = 0.0;
   KcfTracker kcf(p);
-  ASSERT_TRUE(kcf.init(frame(false), cv::Rect2d(150, 120, 36, 30)).ok());
-  for (int k = 0; k < 5; ++k) ASSERT_EQ(kcf.update(frame(false))->status, TrackStatus::kTracking);
-  auto r = kcf.update(frame(true));
+  ASSERT_TRUE(kcf.init(frame(false), next_t(), cv::Rect2d(150, 120, 36, 30)).ok());
+  for (int k = 0; k < 5; ++k) ASSERT_EQ(kcf.update(frame(false), next_t())->status, TrackStatus::kTracking);
+  auto r = kcf.update(frame(true), next_t());
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->status, TrackStatus::kLost);
   EXPECT_LT(r->confidence, 0.17);
@@ -239,19 +308,24 @@ TEST(KcfTracker, RedetectsReappearanceElsewhereWithCameraMotion) {
   };
   auto in_view = [&](int k) { return (truth(k) & cv::Rect2d(0, 0, frame_size.width, frame_size.height)).area() > 0; };
 
-  // The moving-object detector on every lost frame (seed 000), and on every second one (kcf-onboard):
-  // its difference then spans two frames, and the camera motion it carries the search with too.
+  // The moving-object detector on every lost frame (seed 000), and every 1/15 s at 30 Hz, on every
+  // second one (kcf-onboard): its difference then spans two frames, and the camera motion it carries
+  // the search with too.
   for (const int interval : {1, 2}) {
-  SCOPED_TRACE("redetect_motion_interval_frames " + std::to_string(interval));
+  SCOPED_TRACE("detector every " + std::to_string(interval) + " frames");
   KcfParams p;
-  p.redetect_motion_interval_frames = interval;
+  p.redetect_motion_interval_s = interval == 1 ? 0.0 : 1.0 / 15.0;
   KcfTracker kcf(p);
-  ASSERT_TRUE(kcf.init(frame(0), truth(0)).ok());
+  ASSERT_TRUE(kcf.init(frame(0), at_30hz(0), truth(0)).ok());
   int lost_at = -1, reacquired_at = -1;
   for (int k = 1; k < 50; ++k) {
-    auto r = kcf.update(frame(k));
+    auto r = kcf.update(frame(k), at_30hz(k));
     ASSERT_TRUE(r.ok());
     const bool lost = r->status == TrackStatus::kLost;
+    if (lost && lost_at >= 0 && k < 35) {
+      // The detector ran (a foreground threshold) on the loss frame and every interval-th frame after.
+      EXPECT_EQ(kcf.last_motion().threshold > 0.0, (k - lost_at) % interval == 0) << "frame " << k;
+    }
     if (k < 20) {
       EXPECT_GT(iou(r->box_px, truth(k)), 0.6) << "frame " << k;
     }
@@ -294,11 +368,11 @@ TEST(KcfTracker, ColourEvidenceReportsAnOccluderWithTheTargetsShapes) {
   };
   auto run = [&](const KcfParams& p) {
     KcfTracker kcf(p);
-    EXPECT_TRUE(kcf.init(frame(false), box).ok());
-    for (int k = 0; k < 10; ++k) EXPECT_EQ(kcf.update(frame(false))->status, TrackStatus::kTracking);
+    EXPECT_TRUE(kcf.init(frame(false), next_t(), box).ok());
+    for (int k = 0; k < 10; ++k) EXPECT_EQ(kcf.update(frame(false), next_t())->status, TrackStatus::kTracking);
     int lost_after = -1;
     for (int k = 1; k <= 30 && lost_after < 0; ++k)
-      if (kcf.update(frame(true))->status == TrackStatus::kLost) lost_after = k;
+      if (kcf.update(frame(true), next_t())->status == TrackStatus::kLost) lost_after = k;
     return lost_after;
   };
   KcfParams off;
@@ -318,22 +392,20 @@ TEST(KcfTracker, ScaleHintBoundsAndPullsTheScale) {
   KcfParams p;
   p.redetect_scale_levels = 0;
   KcfTracker kcf(p);
-  ASSERT_TRUE(kcf.init(grey, box).ok());
+  ASSERT_TRUE(kcf.init(grey, next_t(), box).ok());
   TrackHint hint;
   hint.scale = 1.8;  // the range says the target is now 1.8 times as big as at the selection
-  kcf.hint_next(hint);
-  ASSERT_TRUE(kcf.update(grey).ok());
+  ASSERT_TRUE(kcf.update(grey, next_t(), hint).ok());
   EXPECT_GE(kcf.scale(), 1.8 / kcf.params().scale_hint_max_ratio - 1e-9);
   double previous = kcf.scale();
   for (int k = 0; k < 20; ++k) {
-    kcf.hint_next(hint);
-    ASSERT_TRUE(kcf.update(grey).ok());
+    ASSERT_TRUE(kcf.update(grey, next_t(), hint).ok());
     EXPECT_GE(kcf.scale(), previous - 0.02) << "frame " << k << ": pulled towards the hint";
     previous = kcf.scale();
   }
   EXPECT_NEAR(kcf.scale(), 1.8, 0.2);
   // Without hints the scale filter is on its own again: the image did not change, nor does the scale much.
-  for (int k = 0; k < 5; ++k) ASSERT_TRUE(kcf.update(grey).ok());
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(kcf.update(grey, next_t()).ok());
   EXPECT_NEAR(kcf.scale(), previous, 0.1);
 }
 
@@ -352,12 +424,13 @@ TEST(KcfTracker, PositionHintCentresTheSearchWhileLost) {
     KcfParams p;
     p.max_candidates = 1;
     KcfTracker kcf(p);
-    EXPECT_TRUE(kcf.init(frame(0), cv::Rect2d(60, 60, 36, 30)).ok());
-    for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(0))->status, TrackStatus::kLost);
-    EXPECT_EQ(kcf.update(frame(1))->status, TrackStatus::kLost);
+    EXPECT_TRUE(kcf.init(frame(0), next_t(), cv::Rect2d(60, 60, 36, 30)).ok());
+    for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(0), next_t())->status, TrackStatus::kLost);
+    EXPECT_EQ(kcf.update(frame(1), next_t())->status, TrackStatus::kLost);
     for (int k = 0; k < 5; ++k) {
-      if (with_hint) kcf.hint_next(TrackHint{cv::Point2d(300 + 18 + 6, 160 + 15 - 4), std::nullopt, radius_px});
-      auto r = kcf.update(frame(2));
+      const auto prior =
+          with_hint ? std::optional<TrackHint>(TrackHint{cv::Point2d(300 + 18 + 6, 160 + 15 - 4), std::nullopt, radius_px}) : std::nullopt;
+      auto r = kcf.update(frame(2), next_t(), prior);
       if (r->status != TrackStatus::kLost) return iou(r->box_px, cv::Rect2d(300, 160, 36, 30));
     }
     return -1.0;
@@ -390,11 +463,11 @@ TEST(KcfTracker, RedetectionCyclesScalesWithoutAScaleHint) {
     p.redetect_scale_levels = levels;
     p.redetect_scale_after_frames = after_frames;
     KcfTracker kcf(p);
-    EXPECT_TRUE(kcf.init(frame(0), first).ok());
-    for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(0))->status, TrackStatus::kLost);
-    EXPECT_EQ(kcf.update(frame(1))->status, TrackStatus::kLost);
+    EXPECT_TRUE(kcf.init(frame(0), next_t(), first).ok());
+    for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(0), next_t())->status, TrackStatus::kLost);
+    EXPECT_EQ(kcf.update(frame(1), next_t())->status, TrackStatus::kLost);
     for (int k = 0; k < 2 * (2 * levels + 1); ++k) {
-      auto r = kcf.update(frame(2));
+      auto r = kcf.update(frame(2), next_t());
       if (r->status != TrackStatus::kLost) return iou(r->box_px, second);
     }
     return -1.0;
@@ -420,20 +493,20 @@ TEST(KcfTracker, RedetectionNeedsConfirmationInConsecutiveFrames) {
     KcfParams p;
     p.redetect_confirm_frames = confirm_frames;
     KcfTracker kcf(p);
-    EXPECT_TRUE(kcf.init(frame(home), home).ok());
-    for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(home))->status, TrackStatus::kLost);
-    EXPECT_EQ(kcf.update(frame(std::nullopt))->status, TrackStatus::kLost);
+    EXPECT_TRUE(kcf.init(frame(home), next_t(), home).ok());
+    for (int k = 0; k < 5; ++k) EXPECT_NE(kcf.update(frame(home), next_t())->status, TrackStatus::kLost);
+    EXPECT_EQ(kcf.update(frame(std::nullopt), next_t())->status, TrackStatus::kLost);
     flicker_hits = 0;
     for (int k = 0; k < 12; ++k) {
       const cv::Rect at = k % 2 == 0 ? cv::Rect(200 + 60, 150, 36, 30) : cv::Rect(200 - 60, 150 + 40, 36, 30);
-      auto r = kcf.update(frame(at));
+      auto r = kcf.update(frame(at), next_t());
       if (r->status != TrackStatus::kLost) {
         ++flicker_hits;
         return -1;  // re-acquired on the flicker
       }
     }
     for (int k = 1; k <= 6; ++k) {
-      auto r = kcf.update(frame(home));
+      auto r = kcf.update(frame(home), next_t());
       if (r->status != TrackStatus::kLost) return k;
     }
     return 0;
@@ -453,8 +526,8 @@ TEST(KcfTracker, AcceptsGreyAndBgrAndExposesTheResponse) {
   cv::cvtColor(grey, bgr, cv::COLOR_GRAY2BGR);
   for (const cv::Mat* f : std::initializer_list<const cv::Mat*>{&grey, &bgr}) {
     KcfTracker kcf;
-    ASSERT_TRUE(kcf.init(*f, box).ok());
-    auto r = kcf.update(*f);
+    ASSERT_TRUE(kcf.init(*f, next_t(), box).ok());
+    auto r = kcf.update(*f, next_t());
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(r->status, TrackStatus::kTracking);
     EXPECT_GT(r->confidence, 0.5);
@@ -473,13 +546,13 @@ TEST(KcfTracker, AcceptsGreyAndBgrAndExposesTheResponse) {
 TEST(KcfTracker, RejectsMisuse) {
   KcfTracker kcf;
   const cv::Mat f(100, 100, CV_8U, cv::Scalar(0));
-  auto r = kcf.update(f);
+  auto r = kcf.update(f, next_t());
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::kFailedPrecondition);
-  EXPECT_FALSE(kcf.init(f, cv::Rect2d(200, 200, 10, 10)).ok());
-  EXPECT_FALSE(kcf.init(cv::Mat(), cv::Rect2d(0, 0, 10, 10)).ok());
-  ASSERT_TRUE(kcf.init(f, cv::Rect2d(40, 40, 10, 10)).ok());
-  EXPECT_FALSE(kcf.update(cv::Mat(100, 100, CV_16U)).ok());
+  EXPECT_FALSE(kcf.init(f, next_t(), cv::Rect2d(200, 200, 10, 10)).ok());
+  EXPECT_FALSE(kcf.init(cv::Mat(), next_t(), cv::Rect2d(0, 0, 10, 10)).ok());
+  ASSERT_TRUE(kcf.init(f, next_t(), cv::Rect2d(40, 40, 10, 10)).ok());
+  EXPECT_FALSE(kcf.update(cv::Mat(100, 100, CV_16U), next_t()).ok());
 }
 
 TEST(KcfTracker, ParametersAreValidated) {
@@ -512,8 +585,8 @@ TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {
   EXPECT_TRUE(op.keep_reference_peak);
   EXPECT_EQ(op.redetect_confirm_frames, 3);
   EXPECT_EQ(op.search_step_factor, 2.0);
-  EXPECT_EQ(op.redetect_motion_interval_frames, 1);  // 2 in the 30 Hz closed loop (closed_loop::adapt_tracker_params)
-  EXPECT_EQ(op.scale_interval_frames, 1);
+  EXPECT_NEAR(op.redetect_motion_interval_s, 1.0 / 15.0, 1e-4);  // every second frame at 30 Hz, every frame at 10 fps
+  EXPECT_NEAR(op.scale_interval_s, 1.0 / 15.0, 1e-4);
   EXPECT_EQ(op.motion.max_features, 200);
   EXPECT_EQ(op.motion.lk_window_px, 15);
   auto t = registry.create("kcf", YAML::Load("{loss_threshold: 0.2, uncertain_threshold: 0.3, motion: {diff_threshold: 20}}"));
@@ -562,7 +635,7 @@ TEST(KcfTracker, Person9ReportsLostWhileAbsentAndRecoversWithinTenFrames) {
   std::sort(files.begin(), files.end());
   ASSERT_GE(files.size(), 60u);
   KcfTracker kcf;
-  ASSERT_TRUE(kcf.init(cv::imread(files[0]), gt[0]).ok());
+  ASSERT_TRUE(kcf.init(cv::imread(files[0]), next_t(), gt[0]).ok());
   int first_absent = -1, last_absent = -1, back_at = -1;
   for (int i = 0; i < 60; ++i)
     if (std::isnan(gt[std::size_t(i)].x)) {
@@ -571,7 +644,7 @@ TEST(KcfTracker, Person9ReportsLostWhileAbsentAndRecoversWithinTenFrames) {
     }
   ASSERT_EQ(last_absent - first_absent + 1, 12);
   for (int i = 1; i < last_absent + 12; ++i) {
-    auto r = kcf.update(cv::imread(files[std::size_t(i)]));
+    auto r = kcf.update(cv::imread(files[std::size_t(i)]), next_t());
     ASSERT_TRUE(r.ok());
     if (i >= first_absent && i <= last_absent) {
       EXPECT_EQ(r->status, TrackStatus::kLost) << "frame " << i << ": the target is out of view";

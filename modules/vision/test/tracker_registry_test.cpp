@@ -7,6 +7,13 @@
 namespace skytrack::vision {
 namespace {
 
+// Capture times for the frames a test gives its trackers: 10 fps, one frame later at each call, so
+// that they increase over every init() and update() of the test program.
+Timestamp next_t() {
+  static int64_t frame = 0;
+  return Timestamp::from_ns(++frame * 100'000'000);
+}
+
 TEST(TrackerRegistry, UnknownNameListsKnownOnes) {
   TrackerRegistry reg;
   register_opencv_trackers(reg);
@@ -42,11 +49,11 @@ TEST(OpenCvTrackers, EachFollowsAMovingSquare) {
       cv::circle(f, {x + 15, 115}, 8, cv::Scalar(0, 0, 200), cv::FILLED);
       return f;
     };
-    ASSERT_TRUE((*t)->init(draw(100), {100, 100, 30, 30}).ok()) << name;
+    ASSERT_TRUE((*t)->init(draw(100), next_t(), {100, 100, 30, 30}).ok()) << name;
     EXPECT_FALSE(reg.create(name, YAML::Load("{a: 1}")).ok());
     TrackOutput out;
     for (int i = 1; i <= 10; ++i) {
-      auto r = (*t)->update(draw(100 + 2 * i));
+      auto r = (*t)->update(draw(100 + 2 * i), next_t());
       ASSERT_TRUE(r.ok()) << name;
       out = *r;
     }

@@ -71,7 +71,7 @@ void fill_truth(const sim::TargetImageTruth& t, const PinholeCamera& camera, Fra
 
 }  // namespace
 
-Status TruthTracker::init(const cv::Mat& /*frame*/, const cv::Rect2d& box_px) {
+Status TruthTracker::init(const cv::Mat& /*frame*/, Timestamp /*t_capture*/, const cv::Rect2d& box_px) {
   if (!(box_px.width > 0.0 && box_px.height > 0.0))
     return make_error(ErrorCode::kInvalidArgument, "TruthTracker::init: the box must have a positive size");
   initialized_ = true;
@@ -79,7 +79,8 @@ Status TruthTracker::init(const cv::Mat& /*frame*/, const cv::Rect2d& box_px) {
   return ok_status();
 }
 
-Result<vision::TrackOutput> TruthTracker::update(const cv::Mat& /*frame*/) {
+Result<vision::TrackOutput> TruthTracker::update(const cv::Mat& /*frame*/, Timestamp /*t_capture*/,
+                                                 const std::optional<vision::TrackHint>& /*prior*/) {
   if (!initialized_) return make_error(ErrorCode::kFailedPrecondition, "TruthTracker::update before init");
   vision::TrackOutput out;
   const cv::Rect2d& visible = truth_.visible_box_px;
@@ -132,13 +133,9 @@ pipeline::PipelineParams adapt_pipeline_params(pipeline::PipelineParams p, const
 }
 
 YAML::Node adapt_tracker_params(const std::string& tracker, const YAML::Node& params, const sim::Scenario& sc) {
-  // (A parameter node that is not a map is the registry's to reject.)
-  if (tracker != "kcf-onboard" || (params && !params.IsNull() && !params.IsMap())) return params;
-  YAML::Node out = params && params.IsMap() ? YAML::Clone(params) : YAML::Node(YAML::NodeType::Map);
-  const int interval = std::max(1, static_cast<int>(std::floor(sc.rates.video_hz / 15.0 + 1e-9)));
-  for (const char* key : {"scale_interval_frames", "redetect_motion_interval_frames"})
-    if (!out[key]) out[key] = interval;
-  return out;
+  (void)tracker;
+  (void)sc;
+  return params;
 }
 
 Result<RunResult> run_closed_loop(const sim::Scenario& scenario, uint64_t seed, const ClosedLoopParams& params,

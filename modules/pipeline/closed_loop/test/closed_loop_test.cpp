@@ -59,24 +59,24 @@ TEST(ClosedLoop, TrackerParametersFollowTheVideoRate) {
   sim::Scenario sc;
   sc.rates.video_hz = 30.0;
   YAML::Node p = adapt_tracker_params("kcf-onboard", YAML::Node(), sc);
-  EXPECT_EQ(p["scale_interval_frames"].as<int>(), 2);
-  EXPECT_EQ(p["redetect_motion_interval_frames"].as<int>(), 2);
+  EXPECT_FALSE(p["scale_interval_s"]);  // a pass-through: the tracker applies its intervals in seconds itself
+  EXPECT_FALSE(p["redetect_motion_interval_s"]);
   sc.rates.video_hz = 10.0;
   p = adapt_tracker_params("kcf-onboard", YAML::Node(), sc);
-  EXPECT_EQ(p["scale_interval_frames"].as<int>(), 1);
+  EXPECT_FALSE(p["scale_interval_s"]);
   // The caller's keys stay; other trackers are left alone.
   sc.rates.video_hz = 30.0;
-  p = adapt_tracker_params("kcf-onboard", YAML::Load("{scale_interval_frames: 1, loss_threshold: 0.2}"), sc);
-  EXPECT_EQ(p["scale_interval_frames"].as<int>(), 1);
-  EXPECT_EQ(p["redetect_motion_interval_frames"].as<int>(), 2);
+  p = adapt_tracker_params("kcf-onboard", YAML::Load("{scale_interval_s: 0.1, loss_threshold: 0.2}"), sc);
+  EXPECT_EQ(p["scale_interval_s"].as<double>(), 0.1);
+  EXPECT_FALSE(p["redetect_motion_interval_s"]);
   EXPECT_EQ(p["loss_threshold"].as<double>(), 0.2);
-  EXPECT_FALSE(adapt_tracker_params("kcf", YAML::Node(), sc)["scale_interval_frames"]);
+  EXPECT_FALSE(adapt_tracker_params("kcf", YAML::Node(), sc)["scale_interval_s"]);
   // And the registry takes them.
   vision::TrackerRegistry registry;
   vision::register_kcf_trackers(registry);
   auto t = registry.create("kcf-onboard", adapt_tracker_params("kcf-onboard", YAML::Node(), sc));
   ASSERT_TRUE(t.ok()) << t.error().describe();
-  EXPECT_EQ(dynamic_cast<vision::KcfTracker*>(t->get())->params().scale_interval_frames, 2);
+  EXPECT_NEAR(dynamic_cast<vision::KcfTracker*>(t->get())->params().scale_interval_s, 1.0 / 15.0, 1e-4);
 }
 
 TEST(ClosedLoop, ShortDefaultScenarioKeepsTheTargetInView) {

@@ -34,6 +34,9 @@ struct BenchOptions {
   std::vector<std::string> sequence_filters;  // keep sequences whose name contains one of these; empty = all
   int max_frames = 0;                         // > 0: evaluate only the first N frames of each sequence
   LostBoxPolicy lost_box = LostBoxPolicy::kEmpty;
+  // The frame rate the trackers are told: frame i of a sequence is captured at i / fps s. The
+  // datasets record none; 10: UAV123@10fps's, the rate the trackers' defaults were measured at.
+  double fps = 10.0;
 };
 
 // What the tracker said about one frame.
@@ -130,10 +133,12 @@ Result<std::vector<std::string>> resolve_trackers(const vision::TrackerRegistry&
 // Predictions the metrics see for a run's frames under a lost-box policy.
 std::vector<MaybeBox> predictions_of(const std::vector<FrameRecord>& frames, LostBoxPolicy policy);
 
-// Runs one tracker over a decoded sequence, starting at init_frame. progress (may be empty) is
+// Runs one tracker over a decoded sequence, starting at init_frame, as the closed loop runs it minus
+// the prior: frame i is given with its capture time i / fps s (fps > 0). progress (may be empty) is
 // called every few frames with kTrackerProgress, outside the timed calls.
 TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::string& tracker, const LoadedSequence& sequence,
-                       int init_frame, LostBoxPolicy policy, const std::function<void(int frame, double running_fps)>& progress = {});
+                       int init_frame, LostBoxPolicy policy, double fps,
+                       const std::function<void(int frame, double running_fps)>& progress = {});
 
 // Overall figures per tracker over the sequences that were read.
 std::vector<TrackerSummary> summarise_benchmark(const std::vector<SequenceRun>& sequences, const std::vector<std::string>& trackers);

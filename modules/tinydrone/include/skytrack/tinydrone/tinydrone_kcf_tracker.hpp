@@ -100,15 +100,16 @@ class TinyDroneKcfTracker final : public vision::Tracker {
                                                              std::string name = "tinydrone-kcf");
 
   [[nodiscard]] std::string name() const override { return name_; }
-  Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override;
-  Result<vision::TrackOutput> update(const cv::Mat& frame) override;
+  Status init(const cv::Mat& frame, Timestamp t_capture, const cv::Rect2d& box_px) override;
+  Result<vision::TrackOutput> update(const cv::Mat& frame, Timestamp t_capture,
+                                      const std::optional<vision::TrackHint>& prior = std::nullopt) override;
   [[nodiscard]] cv::Mat response_map() const override { return kcf_ ? kcf_->response_map() : cv::Mat(); }
 
   [[nodiscard]] const KcfFrameworkTrace& last_trace() const { return trace_; }
   [[nodiscard]] bool lost() const { return lost_; }
 
  private:
-  Result<vision::TrackOutput> update_lost(const cv::Mat& frame, const cv::Mat& grey);
+  Result<vision::TrackOutput> update_lost(const cv::Mat& frame, Timestamp t_capture, const cv::Mat& grey);
   void maintain(const cv::Mat& grey, const ConsensusResult& r);
 
   TinyDroneKcfParams params_;

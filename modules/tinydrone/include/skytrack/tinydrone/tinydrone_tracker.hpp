@@ -61,8 +61,9 @@ class TinyDroneTracker final : public vision::Tracker {
   explicit TinyDroneTracker(const TinyDroneParams& params = {}, std::string name = "tinydrone");
 
   [[nodiscard]] std::string name() const override { return name_; }
-  Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override;
-  Result<vision::TrackOutput> update(const cv::Mat& frame) override;
+  Status init(const cv::Mat& frame, Timestamp t_capture, const cv::Rect2d& box_px) override;
+  Result<vision::TrackOutput> update(const cv::Mat& frame, Timestamp t_capture,
+                                      const std::optional<vision::TrackHint>& prior = std::nullopt) override;
 
   [[nodiscard]] const FrameworkTrace& last_trace() const { return trace_; }
   [[nodiscard]] const TinyDroneParams& params() const { return params_; }

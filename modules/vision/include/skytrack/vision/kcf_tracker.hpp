@@ -52,7 +52,13 @@
 // target re-acquired half behind a tree does not let the filter settle on the tree, at the price of
 // false losses after re-detections on the real sequences, hence on only in kcf-onboard): an occluder coming in lowers both, spray or a change of light around the target
 // only its colours.
-// Hints (Tracker::hint_next, from the onboard estimator and the camera geometry): a position hint
+// Intervals: what runs less often than every frame (the scale filter, the moving-object detector
+// while lost) is given an interval in seconds, which the tracker turns into a whole number of frames
+// k = floor(interval x rate + 1e-6), at least 1, at the frame rate it measures from the timestamps
+// (1 / the shortest gap between two frames since init: a dropped frame then does not shift the
+// cadence), and counts those frames. So the part runs at least once per interval, at every frame
+// rate, and no caller adapts a tracker to its video rate.
+// Priors (the prior of Tracker::update, from the onboard estimator and the camera geometry): a position hint
 // replaces the camera-motion-carried last position as the centre of the re-detection search, and with
 // a radius only candidates within it of the centre can re-acquire; a scale
 // hint (the size the range predicts) sets the size of re-detection candidates and, while tracking,
@@ -108,12 +114,13 @@ struct KcfParams {
   double scale_damping = 1.0;        // each frame applies the estimated scale change to this power (1: DSST as is)
   double min_target_side_px = 4.0;   // the scale never shrinks the target's shorter side below this, image px
   ScaleFilterParams scale;           // DSST parameters (section "scale")
-  // The scale filter estimates and learns every scale_interval_frames-th tracked frame (its learning
-  // then stands for that many frames). A walking person's size changes by a fraction of a percent a
-  // frame at 30 fps, and the filter was 0.9 ms of a 2.7 ms tracked frame. 1: every frame (DSST; the
-  // default of every variant); `skytrack sim` at 30 Hz gives kcf-onboard 2 (closed_loop::
-  // adapt_tracker_params): at 10 fps (uav123_10fps) every frame counts. skytrack
-  int scale_interval_frames = 1;
+  // The scale filter estimates and learns at least every scale_interval_s of tracked time: every k-th
+  // tracked frame, k = floor(scale_interval_s x the frame rate), at least 1 (see "Intervals" in the
+  // header), its learning then standing for k frames. A walking person's size changes by a fraction
+  // of a percent a frame at 30 fps, and the filter was 0.9 ms of a 2.7 ms tracked frame. 0: every
+  // frame (DSST; kcf); kcf-onboard: 1/15 s, every second frame at 30 Hz, every frame at 10 fps
+  // (uav123_10fps, where every frame counts). skytrack
+  double scale_interval_s = 0.0;
   double scale_hint_max_ratio = 1.3; // a scale hint bounds the scale to [hint / this, hint x this]; skytrack
   double scale_hint_weight = 0.1;    // ... and pulls it this share of the way (in log scale) each frame
 
@@ -134,7 +141,7 @@ struct KcfParams {
   double colour_model_rate = 0.02;   // learning rate of that colour model while tracking
   double redetect_min_psr = 10.0;    // ... and its peak-to-sidelobe ratio this: chance matches on clutter have flat responses; tuned
   double occlusion_evidence_factor = 0.3;  // lost when the colour evidence stays under this x its running average (0: off); skytrack
-  int occlusion_frames = 3;          // ... for this many frames in a row
+  int occlusion_frames = 3;          // ... for this many frames in a row (consecutive observations, hence frames)
   double occlusion_hold_factor = 0.6;  // under this x the average nothing learns and the status is uncertain; skytrack
   double min_colour_evidence = 0.15; // the colour checks run only while the average evidence reaches this; skytrack
   double occlusion_peak_factor = 0.85;  // ... and act only while the response peak is under this x its running average (1: always)
@@ -158,7 +165,7 @@ struct KcfParams {
   // the last size only (seed 000). skytrack
   int redetect_scale_levels = 2;
   double redetect_scale_ratio = 1.35;
-  int redetect_scale_after_frames = 30;
+  int redetect_scale_after_frames = 30;  // a count of re-detection attempts (one size each), hence frames
   // Confirmation: a re-detection is accepted after redetect_confirm_frames frames in a row with a
   // passing candidate within redetect_confirm_radius_factor target sizes of the last one (moved with
   // the camera), as a radar tracker confirms a new track; a chance match on clutter while the target is
@@ -166,13 +173,15 @@ struct KcfParams {
   // whose 10 fps benchmark sequences lose more to the delay than they gain); kcf-onboard: 3. skytrack
   int redetect_confirm_frames = 1;
   double redetect_confirm_radius_factor = 0.5;
-  // While lost, the moving-object detector runs on every redetect_motion_interval_frames-th frame only,
-  // differencing against the frame it last saw (so the camera motion it reports spans the skipped
-  // frames); the candidates are scored every frame. It is most of the cost of a lost frame (17 ms of
-  // 21 ms at 640x360). 1: every frame (seed 000; the default of every variant); `skytrack sim` at 30 Hz
-  // gives kcf-onboard 2 (closed_loop::adapt_tracker_params), where a target's motion over two frames
-  // also stands out better from the noise; at 10 fps it cost person9 and wakeboard3 0.26 AUC each. skytrack
-  int redetect_motion_interval_frames = 1;
+  // While lost, the moving-object detector runs at least every redetect_motion_interval_s: on the
+  // frame of the loss and then every k-th lost frame, k = floor(redetect_motion_interval_s x the frame
+  // rate), at least 1 (see "Intervals" in the header), differencing against the frame it last saw (so
+  // the camera motion it reports spans the skipped frames); the candidates are scored every frame. It
+  // is most of the cost of a lost frame (17 ms of 21 ms at 640x360). 0: every frame (seed 000; kcf);
+  // kcf-onboard: 1/15 s, every second frame at 30 Hz, where a target's motion over two frames also
+  // stands out better from the noise, and every frame at 10 fps, where skipping cost person9 and
+  // wakeboard3 0.26 AUC each. skytrack
+  double redetect_motion_interval_s = 0.0;
   detection::MotionDetectorParams motion;  // the moving-object detector (section "motion")
 
   template <class V>
@@ -235,8 +244,8 @@ struct KcfParams {
     v.field("redetect_scale_after_frames", redetect_scale_after_frames, 0, 1000000);
     v.field("redetect_confirm_frames", redetect_confirm_frames, 1, 1000);
     v.field("redetect_confirm_radius_factor", redetect_confirm_radius_factor, 0.0, 100.0);
-    v.field("redetect_motion_interval_frames", redetect_motion_interval_frames, 1, 100);
-    v.field("scale_interval_frames", scale_interval_frames, 1, 100);
+    v.field("redetect_motion_interval_s", redetect_motion_interval_s, 0.0, 10.0);
+    v.field("scale_interval_s", scale_interval_s, 0.0, 10.0);
     v.section("motion", motion);
   }
 };
@@ -251,13 +260,14 @@ class KcfTracker final : public Tracker {
   static Result<std::unique_ptr<KcfTracker>> create(const KcfParams& params, std::string name = "kcf");
 
   [[nodiscard]] std::string name() const override { return name_; }
-  Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override;
-  Result<TrackOutput> update(const cv::Mat& frame) override;
+  Status init(const cv::Mat& frame, Timestamp t_capture, const cv::Rect2d& box_px) override;
+  // Errors also: t_capture not after the previous frame's (init's or update's).
+  Result<TrackOutput> update(const cv::Mat& frame, Timestamp t_capture,
+                             const std::optional<TrackHint>& prior = std::nullopt) override;
   // The last translation response (CV_32F, template cells), shifted so that the centre cell
   // (cols/2, rows/2) is the window's centre; the peak is at the found position. While lost: the
   // response of the best re-detection candidate.
   [[nodiscard]] cv::Mat response_map() const override;
-  void hint_next(const TrackHint& hint) override { hint_ = hint; }
 
   [[nodiscard]] const KcfParams& params() const { return params_; }
   [[nodiscard]] double scale() const { return scale_; }          // current size / initial size
@@ -266,6 +276,9 @@ class KcfTracker final : public Tracker {
   [[nodiscard]] double colour_evidence() const { return evidence_; }
   [[nodiscard]] double colour_evidence_average() const { return evidence_average_; }
   [[nodiscard]] cv::Size feature_cells() const { return cells_; }
+  // The frame period measured from the timestamps (the shortest gap between two frames since init;
+  // zero before the first update).
+  [[nodiscard]] Duration frame_period() const { return frame_period_; }
   // Motion detection of the last frame while lost (empty otherwise): for inspection and tests.
   [[nodiscard]] const detection::MotionDetection& last_motion() const { return motion_; }
 
@@ -293,6 +306,8 @@ class KcfTracker final : public Tracker {
   std::vector<cv::Point2d> candidates(const cv::Mat& frame, double scale);
   bool redetect(const cv::Mat& frame, TrackOutput& out);
   [[nodiscard]] bool colour_checks_active() const;
+  // An interval in seconds as a whole number of frames at the measured frame rate (see "Intervals").
+  [[nodiscard]] int frames_in(double interval_s) const;
 
   KcfParams params_;
   std::string name_;
@@ -332,7 +347,9 @@ class KcfTracker final : public Tracker {
   int low_evidence_frames_ = 0;       // frames in a row under occlusion_evidence_factor x the average
   double reference_peak_ = 0.0;       // running average of the peak like peak_average_, kept through a
                                       // re-detection with keep_reference_peak
-  TrackHint hint_;                    // the hint for the next frame
+  TrackHint hint_;                    // the prior passed with the frame being processed (empty if none)
+  Timestamp last_t_;                  // capture time of the last frame given to init() or update()
+  Duration frame_period_{0};          // shortest gap between two of those frames since init (0: none yet)
 
   // Model and constants.
   cv::Mat yf_;         // label spectrum, cells
@@ -347,8 +364,8 @@ class KcfTracker final : public Tracker {
   cv::Mat patch_, grey_patch_, hog_, windowed_, zf_, xf_, kf_, xyf_, xy_, k_, alphaf_, response_, best_response_, product_;
 };
 
-// Registers `kcf` (the defaults above), `kcf-onboard` (kcf with colour_recentre_weight 0.15 and
-// keep_reference_peak, the closed loop's tracker), `kcf-no-evidence` (kcf without the colour occlusion check) and `kcf-paper`,
+// Registers `kcf` (the defaults above), `kcf-onboard` (kcf with colour_recentre_weight 0.15,
+// keep_reference_peak and its scale filter and motion detector at 15 Hz, the closed loop's tracker), `kcf-no-evidence` (kcf without the colour occlusion check) and `kcf-paper`,
 // the ablation baseline: the paper's KCF (fHOG only, cosine window, no scale, search at the last
 // position only) with seed 000's loss detection and re-detection by plain frame differencing (no
 // camera-motion compensation). Each takes a KcfParams YAML map over its own defaults.

@@ -4,6 +4,11 @@
 //
 // Boxes are in pixels of the frame given to update(), top-left origin (x right, y down), as cv::Rect2d.
 // Frames are 8-bit BGR (CV_8UC3) or grey (CV_8UC1); a tracker converts as it needs.
+//
+// The contract holds no hidden state between calls: everything a tracker is told about a frame comes
+// with it, as arguments of init() and update(): the image, its capture time (t_capture, on any one
+// clock; strictly increasing from init() on, so that a tracker can turn intervals in seconds into
+// frames) and, for update(), an optional prior of where the target is expected (TrackHint).
 
 #include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
@@ -16,6 +21,7 @@
 #include <vector>
 
 #include "skytrack/core/result.hpp"
+#include "skytrack/core/time.hpp"
 
 namespace skytrack::vision {
 
@@ -34,6 +40,8 @@ struct TrackOutput {
   TrackStatus status = TrackStatus::kLost;
 };
 
+// A prior on the target in one frame, from another source than the image (the onboard estimator, from
+// the camera geometry). It applies to the frame it is passed with; a tracker may use it or ignore it.
 struct TrackHint {
   std::optional<cv::Point2d> centre_px;  // where the target's box centre is expected, image px
   std::optional<double> scale;           // its expected size over its size at init (from the range), > 0
@@ -45,17 +53,19 @@ class Tracker {
   virtual ~Tracker() = default;
 
   [[nodiscard]] virtual std::string name() const = 0;
-  // Learns the target in box_px of frame. Errors: empty frame, unsupported type, box not inside the frame.
-  virtual Status init(const cv::Mat& frame, const cv::Rect2d& box_px) = 0;
-  // Finds the target in the next frame. Errors: update before init, empty or wrong-type frame.
-  virtual Result<TrackOutput> update(const cv::Mat& frame) = 0;
+  // Learns the target in box_px of frame, captured at t_capture. Errors: empty frame, unsupported type,
+  // box not inside the frame.
+  virtual Status init(const cv::Mat& frame, Timestamp t_capture, const cv::Rect2d& box_px) = 0;
+  // Finds the target in the next frame, captured at t_capture (after the previous frame's), with an
+  // optional prior of where it is expected in this frame (nothing of it carries over to the next
+  // call). Errors: update before init, empty or wrong-type frame, a t_capture not after the previous
+  // frame's where the tracker uses time. Every override repeats the default argument (std::nullopt),
+  // so that the call reads the same through the base class and through a concrete tracker.
+  virtual Result<TrackOutput> update(const cv::Mat& frame, Timestamp t_capture,
+                                     const std::optional<TrackHint>& prior = std::nullopt) = 0;
   // The last correlation response map (CV_32F, in feature cells, peak at the found position), for
   // trackers that have one; empty otherwise.
   [[nodiscard]] virtual cv::Mat response_map() const { return {}; }
-  // What another source (the onboard estimator, from the camera geometry) expects of the target in the
-  // next frame given to update(). Applies to that one frame; a tracker may use it or ignore it (the
-  // default ignores it).
-  virtual void hint_next(const TrackHint& hint) { (void)hint; }
 };
 
 // Checks a frame and an initial box the same way for every tracker: non-empty 8-bit 1- or 3-channel

@@ -60,8 +60,9 @@ class TruthTracker final : public vision::Tracker {
  public:
   explicit TruthTracker(double min_visible_fraction = 0.3) : min_visible_(min_visible_fraction) {}
   [[nodiscard]] std::string name() const override { return "truth"; }
-  Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override;
-  Result<vision::TrackOutput> update(const cv::Mat& frame) override;
+  Status init(const cv::Mat& frame, Timestamp t_capture, const cv::Rect2d& box_px) override;
+  Result<vision::TrackOutput> update(const cv::Mat& frame, Timestamp t_capture,
+                                      const std::optional<vision::TrackHint>& prior = std::nullopt) override;
   void set_truth(const sim::TargetImageTruth& truth) { truth_ = truth; }
 
  private:
