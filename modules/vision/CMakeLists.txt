@@ -29,5 +29,6 @@ skytrack_add_test(NAME kcf_test
     test/fft_test.cpp
     test/patch_test.cpp
     test/colour_model_test.cpp
+    test/scale_filter_test.cpp
     test/kcf_tracker_test.cpp
   DEPS skytrack::vision opencv_imgproc opencv_imgcodecs)

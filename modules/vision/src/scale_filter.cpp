@@ -31,11 +31,16 @@ ScaleFilter::ScaleFilter(ScaleFilterParams params, bool grey_hog) : params_(para
     ys.at<float>(0, n) = float(std::exp(-0.5 * (n - c) * (n - c) / (sigma * sigma)));
   }
   fft::forward(ys, yf_, true);
-  twiddle_cos_.resize(std::size_t(S));
-  twiddle_sin_.resize(std::size_t(S));
-  for (int j = 0; j < S; ++j) {
-    twiddle_cos_[std::size_t(j)] = float(std::cos(2.0 * M_PI * j / S));
-    twiddle_sin_[std::size_t(j)] = float(std::sin(2.0 * M_PI * j / S));
+  dft_ = ScaleDft(S);
+}
+
+ScaleDft::ScaleDft(int n) {
+  SKYTRACK_CHECK(n >= 1, "ScaleDft: the length must be positive");
+  cos_.resize(std::size_t(n));
+  sin_.resize(std::size_t(n));
+  for (int j = 0; j < n; ++j) {
+    cos_[std::size_t(j)] = float(std::cos(2.0 * M_PI * j / n));
+    sin_[std::size_t(j)] = float(std::sin(2.0 * M_PI * j / n));
   }
 }
 
@@ -110,15 +115,15 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
     float* row = features_.ptr<float>(n);
     for (int i = 0; i < d; ++i) row[i] = h[i] * w;
   }
-  transform_scales();
+  dft_.forward(features_, spectra_);
 }
 
-// The DFT along the scale axis of every feature (column), directly: S is small and odd (17), where
-// cv::dft on d rows of S values cost 136 us a call (16 us here). Real input, so X[S - k] = conj(X[k]).
-// AVX2 and SSE2 versions, picked at load time; the same bits (no FMA: see fhog.cpp).
-SKYTRACK_CLONES_AVX2 void ScaleFilter::transform_scales() {
-  const int S = features_.rows, d = features_.cols;
-  spectra_.create(S, d, CV_32FC2);
+// The DFT along the scale axis of every feature (column); see scale_filter.hpp. The same bits in the
+// AVX2 and SSE2 versions (no FMA: see fhog.cpp).
+SKYTRACK_CLONES_AVX2 void ScaleDft::forward(const cv::Mat& x, cv::Mat& spectra) {
+  const int S = x.rows, d = x.cols;
+  SKYTRACK_CHECK(S == size() && x.type() == CV_32F, "ScaleDft::forward: an n x d CV_32F matrix");
+  spectra.create(S, d, CV_32FC2);
   re_.assign(std::size_t(d), 0.0f);
   im_.assign(std::size_t(d), 0.0f);
   for (int k = 0; k <= S / 2; ++k) {
@@ -127,17 +132,17 @@ SKYTRACK_CLONES_AVX2 void ScaleFilter::transform_scales() {
     float* __restrict re = re_.data();
     float* __restrict im = im_.data();
     for (int m = 0; m < S; ++m) {
-      const float c = twiddle_cos_[std::size_t((k * m) % S)], sn = twiddle_sin_[std::size_t((k * m) % S)];
-      const float* __restrict x = features_.ptr<float>(m);
+      const float c = cos_[std::size_t((k * m) % S)], sn = sin_[std::size_t((k * m) % S)];
+      const float* __restrict xm = x.ptr<float>(m);
       for (int i = 0; i < d; ++i) {
-        re[i] += c * x[i];
-        im[i] -= sn * x[i];
+        re[i] += c * xm[i];
+        im[i] -= sn * xm[i];
       }
     }
-    cv::Vec2f* out = spectra_.ptr<cv::Vec2f>(k);
+    cv::Vec2f* out = spectra.ptr<cv::Vec2f>(k);
     for (int i = 0; i < d; ++i) out[i] = cv::Vec2f(re[i], im[i]);
     if (k > 0) {
-      cv::Vec2f* mirror = spectra_.ptr<cv::Vec2f>(S - k);
+      cv::Vec2f* mirror = spectra.ptr<cv::Vec2f>(S - k);
       for (int i = 0; i < d; ++i) mirror[i] = cv::Vec2f(re[i], -im[i]);
     }
   }

@@ -40,6 +40,22 @@ struct ScaleFilterParams {
   }
 };
 
+// The discrete Fourier transform along the columns of a real n x d matrix (each column's n values:
+// X[k] = sum_m x[m] exp(-2 pi i k m / n)), computed directly: n is small and odd in the scale filter
+// (17), where cv::dft on d rows of n values cost 136 us a call (16 us here). Real input, so
+// X[n - k] = conj(X[k]). AVX2 and SSE2 versions, picked at load time; the same bits (no FMA).
+class ScaleDft {
+ public:
+  explicit ScaleDft(int n = 1);
+  // x: n x d CV_32F; spectra: n x d CV_32FC2 (row k: frequency k of every column).
+  void forward(const cv::Mat& x, cv::Mat& spectra);
+  [[nodiscard]] int size() const { return int(cos_.size()); }
+
+ private:
+  std::vector<float> cos_, sin_;  // cos and sin of 2 pi j / n
+  std::vector<float> re_, im_;    // one frequency of every column
+};
+
 class ScaleFilter {
  public:
   // grey_hog: describe colour patches by the fHOG of their grey version (else the max-gradient channel).
@@ -60,7 +76,6 @@ class ScaleFilter {
 
  private:
   void sample(const cv::Mat& image, cv::Point2d centre_px, cv::Size2d target_px);  // fills features_ (S x d) and spectra_
-  void transform_scales();  // spectra_ = DFT of features_ along the scale axis
   void learn(bool first, double rate);
 
   ScaleFilterParams params_;
@@ -74,8 +89,7 @@ class ScaleFilter {
   cv::Mat num_;                  // S x d numerator spectrum (Y conj(X)), one row per scale frequency
   cv::Mat den_;                  // 1 x S denominator spectrum (sum |X|^2)
   cv::Mat base_, grey_base_, patch_, hog_, features_, spectra_, row_sum_, quotient_, response_, new_num_, new_den_;
-  std::vector<float> twiddle_cos_, twiddle_sin_;  // cos and sin of 2 pi j / S
-  std::vector<float> re_, im_;                    // one frequency of every feature
+  ScaleDft dft_;                                  // along the scale axis
   std::vector<int> cols_;                         // resampling: source columns of each output column
   std::vector<float> weights_;                    // ... and the second one's weight
 };

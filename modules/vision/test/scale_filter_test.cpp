@@ -1,0 +1,100 @@
+// The DSST scale filter alone: its hand-written DFT against cv::dft, and its estimate on a synthetic zoom.
+#include "skytrack/vision/scale_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "skytrack/core/random.hpp"
+#include "test_images.hpp"
+
+namespace skytrack::vision {
+namespace {
+
+using test_images::centre_of;
+using test_images::scene_with_object;
+using test_images::warp;
+
+// cv::dft of each column (the reference): transpose, DFT of each row as complex output, transpose back.
+cv::Mat reference_dft_of_columns(const cv::Mat& x) {
+  cv::Mat xt = x.t(), spectra_t;
+  cv::dft(xt, spectra_t, cv::DFT_ROWS | cv::DFT_COMPLEX_OUTPUT);
+  return spectra_t.t();
+}
+
+TEST(ScaleDft, MatchesOpenCvOnEveryLengthAndColumn) {
+  Rng rng(7, "scale_dft");
+  for (const int n : {1, 2, 3, 5, 8, 17, 33}) {
+    for (const int d : {1, 7, 64, 1000}) {
+      cv::Mat x(n, d, CV_32F);
+      for (int r = 0; r < n; ++r)
+        for (int c = 0; c < d; ++c) x.at<float>(r, c) = float(rng.normal());
+      ScaleDft dft(n);
+      cv::Mat ours;
+      dft.forward(x, ours);
+      const cv::Mat ref = reference_dft_of_columns(x);
+      ASSERT_EQ(ours.size(), ref.size());
+      ASSERT_EQ(ours.type(), CV_32FC2);
+      // Sums of n products of unit-size values: float rounding is a few 1e-7 of sqrt(n).
+      EXPECT_LT(cv::norm(ours, ref, cv::NORM_INF), 1e-5 * std::sqrt(double(n))) << "n " << n << ", d " << d;
+    }
+  }
+}
+
+TEST(ScaleDft, ImpulseAndConstant) {
+  // A unit impulse at m = 2 has X[k] = exp(-2 pi i 2 k / n); a constant column only X[0] = n.
+  const int n = 17;
+  cv::Mat x = cv::Mat::zeros(n, 2, CV_32F);
+  x.at<float>(2, 0) = 1.0f;
+  for (int m = 0; m < n; ++m) x.at<float>(m, 1) = 1.0f;
+  ScaleDft dft(n);
+  cv::Mat X;
+  dft.forward(x, X);
+  for (int k = 0; k < n; ++k) {
+    const cv::Vec2f a = X.at<cv::Vec2f>(k, 0), b = X.at<cv::Vec2f>(k, 1);
+    EXPECT_NEAR(a[0], std::cos(2.0 * M_PI * 2 * k / n), 1e-5);
+    EXPECT_NEAR(a[1], -std::sin(2.0 * M_PI * 2 * k / n), 1e-5);
+    EXPECT_NEAR(b[0], k == 0 ? n : 0.0, 1e-4);
+    EXPECT_NEAR(b[1], 0.0, 1e-4);
+  }
+}
+
+// A textured object zoomed about its centre by a known factor: the filter, trained on the first
+// frame, estimates that factor (to a fraction of its 2% step), for growth and shrinkage alike.
+TEST(ScaleFilter, EstimatesASyntheticZoom) {
+  const cv::Rect box(170, 120, 60, 48);
+  const cv::Mat base = scene_with_object({400, 300}, box, 40);
+  const cv::Point2d c = centre_of(box);
+  for (const double zoom : {0.94, 0.97, 1.0, 1.03, 1.06}) {
+    ScaleFilter filter;
+    filter.init(base, c, box.size());
+    ASSERT_TRUE(filter.initialised());
+    const double f = filter.estimate(warp(base, zoom, c, {0, 0}), c, box.size());
+    EXPECT_NEAR(f, zoom, 0.01) << "zoom " << zoom;
+    ASSERT_EQ(filter.last_response().cols, ScaleFilterParams{}.scale_count);
+  }
+}
+
+// Followed frame by frame (estimate, then update at the new size), a steady zoom of 1% a frame is
+// tracked over 20 frames; an update standing for 2 frames forgets at the rate of two.
+TEST(ScaleFilter, FollowsASteadyZoom) {
+  const cv::Rect box(170, 120, 60, 48);
+  const cv::Mat base = scene_with_object({400, 300}, box, 41);
+  const cv::Point2d c = centre_of(box);
+  for (const int frames : {1, 2}) {
+    ScaleFilter filter;
+    filter.init(base, c, box.size());
+    double estimate = 1.0, truth = 1.0;
+    for (int k = 1; k <= 20; ++k) {
+      truth *= std::pow(1.01, frames);
+      const cv::Mat img = warp(base, truth, c, {0, 0});
+      const cv::Size2d size(box.width * estimate, box.height * estimate);
+      estimate *= filter.estimate(img, c, size);
+      filter.update(img, c, cv::Size2d(box.width * estimate, box.height * estimate), frames);
+    }
+    EXPECT_NEAR(estimate / truth, 1.0, 0.03) << "every " << frames << " frames, true zoom " << truth;
+  }
+}
+
+}  // namespace
+}  // namespace skytrack::vision
