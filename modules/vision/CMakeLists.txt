@@ -7,6 +7,10 @@ skytrack_add_module(NAME vision
     src/patch.cpp
     src/scale_filter.cpp
     src/colour_model.cpp
+    src/kcf_params.cpp
+    src/correlation_filter.cpp
+    src/loss_monitor.cpp
+    src/redetector.cpp
     src/kcf_tracker.cpp
   PUBLIC_DEPS skytrack::core skytrack::detection opencv_core opencv_imgproc
   PRIVATE_DEPS opencv_tracking opencv_video
@@ -30,5 +34,8 @@ skytrack_add_test(NAME kcf_test
     test/patch_test.cpp
     test/colour_model_test.cpp
     test/scale_filter_test.cpp
+    test/correlation_filter_test.cpp
+    test/loss_monitor_test.cpp
+    test/redetector_test.cpp
     test/kcf_tracker_test.cpp
   DEPS skytrack::vision opencv_imgproc opencv_imgcodecs)
