@@ -1,3 +1,23 @@
+# The KCF variants (named parameter sets, config/*.yaml) are embedded into the library: each file's
+# text becomes a raw string literal of a generated source, so that a build from a fresh clone finds
+# them wherever it runs. Editing a file re-runs the configure step.
+set(SKYTRACK_KCF_VARIANT_FILES
+  config/kcf.yaml
+  config/kcf-onboard.yaml
+  config/kcf-no-evidence.yaml
+  config/kcf-paper.yaml)
+set(SKYTRACK_KCF_VARIANT_TEXTS "")
+foreach(file IN LISTS SKYTRACK_KCF_VARIANT_FILES)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${file} text)
+  string(FIND "${text}" ")skytrack_yaml\"" delimiter_at)
+  if(NOT delimiter_at EQUAL -1)
+    message(FATAL_ERROR "${file} contains the raw-string delimiter )skytrack_yaml\"")
+  endif()
+  string(APPEND SKYTRACK_KCF_VARIANT_TEXTS "      R\"skytrack_yaml(${text})skytrack_yaml\",\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${file})
+endforeach()
+configure_file(src/kcf_variants_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/kcf_variants_data.cpp @ONLY)
+
 skytrack_add_module(NAME vision
   SOURCES
     src/tracker.cpp
@@ -11,6 +31,8 @@ skytrack_add_module(NAME vision
     src/correlation_filter.cpp
     src/loss_monitor.cpp
     src/redetector.cpp
+    src/kcf_variants.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/generated/kcf_variants_data.cpp
     src/kcf_tracker.cpp
   PUBLIC_DEPS skytrack::core skytrack::detection opencv_core opencv_imgproc
   PRIVATE_DEPS opencv_tracking opencv_video

@@ -8,6 +8,7 @@
 
 #include "skytrack/core/check.hpp"
 #include "skytrack/core/params.hpp"
+#include "skytrack/vision/kcf_variants.hpp"
 
 namespace skytrack::vision {
 
@@ -288,7 +289,7 @@ cv::Mat KcfTracker::response_map() const {
 void register_kcf_trackers(TrackerRegistry& registry) {
   auto make = [](const std::string& name, const YAML::Node& defaults) {
     return [name, defaults](const YAML::Node& params) -> Result<std::unique_ptr<Tracker>> {
-      // The variant's defaults first, the caller's keys over them.
+      // The variant's parameters first, the caller's keys over them.
       YAML::Node merged = YAML::Clone(defaults);
       if (params && !params.IsNull()) {
         if (!params.IsMap()) return make_error(ErrorCode::kInvalidArgument, name + ": parameters must be a YAML map");
@@ -308,53 +309,7 @@ void register_kcf_trackers(TrackerRegistry& registry) {
       return std::unique_ptr<Tracker>(std::move(*t));
     };
   };
-  YAML::Node none(YAML::NodeType::Map);
-  (void)registry.add("kcf",
-                     "skytrack KCF (Henriques TPAMI 2015): fHOG + colour, Gaussian kernel, sub-cell peak, DSST scale, seed-000 "
-                     "loss detection with a colour-evidence occlusion check, and frame-difference re-detection with "
-                     "camera-motion compensation",
-                     make("kcf", none));
-  YAML::Node no_evidence(YAML::NodeType::Map);
-  no_evidence["occlusion_evidence_factor"] = 0.0;
-  (void)registry.add("kcf-no-evidence",
-                     "ablation of kcf: without the colour-evidence occlusion check (loss from the response alone, as seed 000)",
-                     make("kcf-no-evidence", no_evidence));
-  YAML::Node onboard(YAML::NodeType::Map);
-  onboard["colour_recentre_weight"] = 0.15;
-  onboard["keep_reference_peak"] = true;
-  onboard["redetect_confirm_frames"] = 3;
-  // The scale filter and, while lost, the moving-object detector at least every 1/15 s: every second
-  // frame of the 30 Hz closed loop (the larger part of the cost), every frame at 10 fps.
-  onboard["scale_interval_s"] = 1.0 / 15.0;
-  onboard["redetect_motion_interval_s"] = 1.0 / 15.0;
-  // Rings two target sizes apart: the window spans 2.5 (1 + padding), so they still cover the plane,
-  // and the same windows reach twice as far. A small target that walked on while the estimate went
-  // stale (seed 10 of the default scenario: 8 x 22 px, 150-230 px from its last place) is found.
-  onboard["search_step_factor"] = 2.0;
-  // The motion detector's global motion from 200 corners in 15 px windows (not 400 in 21): a hovering
-  // camera's frame-to-frame motion is a few pixels, and Lucas-Kanade was 9.6 of the detector's 17 ms.
-  onboard["motion"]["max_features"] = 200;
-  onboard["motion"]["lk_window_px"] = 15;
-  (void)registry.add("kcf-onboard",
-                     "kcf for the onboard closed loop (skytrack sim's default): also re-centres the box on the target's "
-                     "colours and keeps the occlusion check's reference peak through a re-detection, which stop the "
-                     "drift after partial occlusions, confirms a re-detection over 3 frames and searches twice as far, "
-                     "and runs its scale filter and motion detector at 15 Hz; "
-                     "below kcf on the real sequences (docs/BENCHMARKS.md)",
-                     make("kcf-onboard", onboard));
-  YAML::Node paper(YAML::NodeType::Map);
-  paper["colour_features"] = false;
-  paper["window_sigma_factor"] = 0.0;
-  paper["velocity_prediction"] = false;
-  paper["local_search"] = false;
-  paper["scale_adaptation"] = false;
-  paper["redetect_scale_levels"] = 0;
-  paper["train_on_detection_sample"] = false;
-  paper["motion"]["compensate_motion"] = false;
-  (void)registry.add("kcf-paper",
-                     "ablation of kcf: the paper's KCF (fHOG, cosine window, no scale) with seed 000's loss detection and "
-                     "plain frame-difference re-detection",
-                     make("kcf-paper", paper));
+  for (const KcfVariant& v : kcf_variants()) (void)registry.add(v.name, v.description, make(v.name, v.params));
 }
 
 }  // namespace skytrack::vision

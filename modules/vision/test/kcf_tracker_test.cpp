@@ -13,6 +13,7 @@
 
 #include "skytrack/core/params.hpp"
 #include "skytrack/core/random.hpp"
+#include "skytrack/vision/kcf_variants.hpp"
 
 namespace skytrack::vision {
 namespace {
@@ -569,6 +570,37 @@ TEST(KcfTracker, ParametersAreValidated) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().message.find("padding"), std::string::npos);
   EXPECT_FALSE(KcfTracker::create(p).ok());
+}
+
+// The variants are the YAML files of modules/vision/config, embedded at build time: each one parses,
+// validates and is registered under its name.
+TEST(KcfTracker, VariantsAreTheEmbeddedYamlFiles) {
+  std::vector<std::string> names;
+  for (const KcfVariant& v : kcf_variants()) {
+    names.push_back(v.name);
+    EXPECT_FALSE(v.description.empty()) << v.name;
+    ASSERT_TRUE(v.params.IsMap()) << v.name;
+    auto p = load_params<KcfParams>(v.params, v.name);
+    ASSERT_TRUE(p.ok()) << v.name << ": " << p.error().message;
+    EXPECT_TRUE(validate(*p).ok()) << v.name;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"kcf", "kcf-onboard", "kcf-no-evidence", "kcf-paper"}));
+  TrackerRegistry registry;
+  register_kcf_trackers(registry);
+  for (const auto& n : names) {
+    EXPECT_TRUE(registry.contains(n)) << n;
+    EXPECT_FALSE(registry.description(n).empty()) << n;
+  }
+  // kcf is the defaults; kcf-paper switches the additions off.
+  auto paper = registry.create("kcf-paper");
+  ASSERT_TRUE(paper.ok());
+  const KcfParams& pp = dynamic_cast<KcfTracker*>(paper->get())->params();
+  EXPECT_FALSE(pp.colour_features);
+  EXPECT_FALSE(pp.scale_adaptation);
+  EXPECT_FALSE(pp.motion.compensate_motion);
+  auto none = registry.create("kcf-no-evidence");
+  ASSERT_TRUE(none.ok());
+  EXPECT_EQ(dynamic_cast<KcfTracker*>(none->get())->params().occlusion_evidence_factor, 0.0);
 }
 
 TEST(KcfTracker, RegistryCreatesBothVariantsWithParameters) {

@@ -1,8 +1,8 @@
 #pragma once
 // The parameters of skytrack's KCF tracker (kcf_tracker.hpp), shared by its parts: the correlation
 // filter (correlation_filter.hpp), the scale filter (scale_filter.hpp), the loss monitor
-// (loss_monitor.hpp) and the re-detector (redetector.hpp). One flat map, so that a variant and a caller's
-// overrides name each key once; each part reads the
+// (loss_monitor.hpp) and the re-detector (redetector.hpp). One flat map, so that a variant's YAML
+// (modules/vision/config/*.yaml) and a caller's overrides name each key once; each part reads the
 // fields of its own section below.
 
 #include "skytrack/core/result.hpp"

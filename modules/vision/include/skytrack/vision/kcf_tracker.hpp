@@ -5,7 +5,8 @@
 // (correlation_filter.hpp), the scale filter (scale_filter.hpp), the loss state machine with its
 // occlusion-evidence counters (loss_monitor.hpp), the re-detector (redetector.hpp) and the colour
 // models (colour_model.hpp); it sequences them and owns the search while tracking (last position,
-// velocity, local ring). Its parameters are KcfParams (kcf_params.hpp). What follows describes the whole.
+// velocity, local ring). Its parameters are KcfParams (kcf_params.hpp); its variants are YAML files
+// (modules/vision/config/, kcf_variants.hpp). What follows describes the whole.
 //
 // Translation: the kernelized correlation filter of Henriques, Caseiro, Martins, Batista, "High-Speed
 // Tracking with Kernelized Correlation Filters", TPAMI 2015, with 31-channel fHOG features (of the
@@ -153,11 +154,14 @@ class KcfTracker final : public Tracker {
   cv::Mat response_, best_response_;  // the reported response (response_map), and the best of a search
 };
 
-// Registers `kcf` (the defaults above), `kcf-onboard` (kcf with colour_recentre_weight 0.15,
-// keep_reference_peak and its scale filter and motion detector at 15 Hz, the closed loop's tracker), `kcf-no-evidence` (kcf without the colour occlusion check) and `kcf-paper`,
-// the ablation baseline: the paper's KCF (fHOG only, cosine window, no scale, search at the last
-// position only) with seed 000's loss detection and re-detection by plain frame differencing (no
-// camera-motion compensation). Each takes a KcfParams YAML map over its own defaults.
+// Registers the KCF variants, each a named parameter set in a YAML file of modules/vision/config/
+// (embedded in the library at build time; kcf_variants.hpp): `kcf` (the defaults above),
+// `kcf-onboard` (the closed loop's tracker: colour re-centring, keep_reference_peak, 3-frame
+// confirmation, wider search, scale filter and motion detector at 15 Hz), `kcf-no-evidence` (kcf
+// without the colour occlusion check) and `kcf-paper`, the ablation baseline: the paper's KCF (fHOG
+// only, cosine window, no scale, search at the last position only) with seed 000's loss detection
+// and re-detection by plain frame differencing (no camera-motion compensation). Each takes a
+// KcfParams YAML map over its variant's parameters.
 void register_kcf_trackers(TrackerRegistry& registry);
 
 }  // namespace skytrack::vision
