@@ -61,8 +61,11 @@ class ScriptedCamera final : public CameraSource {
 class SquareTracker final : public vision::Tracker {
  public:
   [[nodiscard]] std::string name() const override { return "square"; }
-  Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override { return vision::validate_init(frame, box_px); }
-  Result<vision::TrackOutput> update(const cv::Mat& frame) override {
+  Status init(const cv::Mat& frame, Timestamp /*t_capture*/, const cv::Rect2d& box_px) override {
+    return vision::validate_init(frame, box_px);
+  }
+  Result<vision::TrackOutput> update(const cv::Mat& frame, Timestamp /*t_capture*/,
+                                     const std::optional<vision::TrackHint>& /*prior*/ = std::nullopt) override {
     cv::Mat grey, mask;
     cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
     cv::threshold(grey, mask, 200, 255, cv::THRESH_BINARY);

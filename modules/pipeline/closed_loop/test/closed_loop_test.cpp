@@ -10,10 +10,10 @@
 namespace skytrack::closed_loop {
 namespace {
 
-std::unique_ptr<vision::Tracker> make_kcf(const sim::Scenario& sc = sim::Scenario{}) {
+std::unique_ptr<vision::Tracker> make_kcf() {
   vision::TrackerRegistry registry;
   vision::register_kcf_trackers(registry);
-  auto t = registry.create("kcf-onboard", adapt_tracker_params("kcf-onboard", YAML::Node(), sc));  // skytrack sim's default
+  auto t = registry.create("kcf-onboard");  // skytrack sim's default
   EXPECT_TRUE(t.ok()) << t.error().describe();
   return t.ok() ? std::move(*t) : nullptr;
 }
@@ -55,28 +55,13 @@ sim::Scenario lateral_passage() {
   return sc;
 }
 
-TEST(ClosedLoop, TrackerParametersFollowTheVideoRate) {
-  sim::Scenario sc;
-  sc.rates.video_hz = 30.0;
-  YAML::Node p = adapt_tracker_params("kcf-onboard", YAML::Node(), sc);
-  EXPECT_EQ(p["scale_interval_frames"].as<int>(), 2);
-  EXPECT_EQ(p["redetect_motion_interval_frames"].as<int>(), 2);
-  sc.rates.video_hz = 10.0;
-  p = adapt_tracker_params("kcf-onboard", YAML::Node(), sc);
-  EXPECT_EQ(p["scale_interval_frames"].as<int>(), 1);
-  // The caller's keys stay; other trackers are left alone.
-  sc.rates.video_hz = 30.0;
-  p = adapt_tracker_params("kcf-onboard", YAML::Load("{scale_interval_frames: 1, loss_threshold: 0.2}"), sc);
-  EXPECT_EQ(p["scale_interval_frames"].as<int>(), 1);
-  EXPECT_EQ(p["redetect_motion_interval_frames"].as<int>(), 2);
-  EXPECT_EQ(p["loss_threshold"].as<double>(), 0.2);
-  EXPECT_FALSE(adapt_tracker_params("kcf", YAML::Node(), sc)["scale_interval_frames"]);
-  // And the registry takes them.
+TEST(ClosedLoop, KcfOnboardTakesItsIntervalsInSeconds) {
+  // No adaptation by name and video rate any more: the tracker applies 1/15 s at whatever rate it sees.
   vision::TrackerRegistry registry;
   vision::register_kcf_trackers(registry);
-  auto t = registry.create("kcf-onboard", adapt_tracker_params("kcf-onboard", YAML::Node(), sc));
+  auto t = registry.create("kcf-onboard");
   ASSERT_TRUE(t.ok()) << t.error().describe();
-  EXPECT_EQ(dynamic_cast<vision::KcfTracker*>(t->get())->params().scale_interval_frames, 2);
+  EXPECT_NEAR(dynamic_cast<vision::KcfTracker*>(t->get())->params().scale_interval_s, 1.0 / 15.0, 1e-4);
 }
 
 TEST(ClosedLoop, ShortDefaultScenarioKeepsTheTargetInView) {

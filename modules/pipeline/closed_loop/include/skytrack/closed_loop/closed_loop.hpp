@@ -65,8 +65,9 @@ class TruthTracker final : public vision::Tracker {
   explicit TruthTracker(const FrameTruthSource& truth, double min_visible_fraction = 0.3)
       : truth_(truth), min_visible_(min_visible_fraction) {}
   [[nodiscard]] std::string name() const override { return "truth"; }
-  Status init(const cv::Mat& frame, const cv::Rect2d& box_px) override;
-  Result<vision::TrackOutput> update(const cv::Mat& frame) override;
+  Status init(const cv::Mat& frame, Timestamp t_capture, const cv::Rect2d& box_px) override;
+  Result<vision::TrackOutput> update(const cv::Mat& frame, Timestamp t_capture,
+                                     const std::optional<vision::TrackHint>& prior = std::nullopt) override;
 
  private:
   const FrameTruthSource& truth_;
@@ -91,12 +92,6 @@ onboard::AdaptedParams adapt_pipeline_params(const pipeline::PipelineParams& par
 // The height above the ground of the point a box centre sees on the scenario's target; m.
 double target_centre_height_m(const sim::TargetParams& target);
 
-// Tracker parameters for a scenario's video rate, over the caller's (keys the caller set are kept):
-// kcf-onboard at 25 Hz or more runs its scale filter and, while lost, its moving-object detector at
-// about 15 Hz (scale_interval_frames and redetect_motion_interval_frames = floor(video_hz / 15)), the
-// larger part of its cost. On the 10 fps benchmark sequences every frame counts, so the tracker's own
-// defaults stay 1. Other trackers' parameters are returned as they are.
-YAML::Node adapt_tracker_params(const std::string& tracker, const YAML::Node& params, const sim::Scenario& scenario);
 
 struct RunResult {
   uint64_t seed = 0;
