@@ -32,6 +32,7 @@
 #include "skytrack/closed_loop/report.hpp"
 #include "skytrack/core/params.hpp"
 #include "skytrack/estimation/geolocation.hpp"
+#include "skytrack/io/atomic_file.hpp"
 #include "skytrack/io/video_writer.hpp"
 #include "skytrack/sim/scenario.hpp"
 
@@ -280,9 +281,9 @@ int run_sim(const SimOptions& o) {
     std::cerr << "skytrack sim: cannot create " << o.output << ": " << ec.message() << "\n";
     return kExitError;
   }
-  {
-    std::ofstream f(fs::path(o.output) / "scenario.yaml");
-    f << sim::dump_scenario(*sc);
+  if (auto st = io::write_file_atomic((fs::path(o.output) / "scenario.yaml").string(), sim::dump_scenario(*sc)); !st) {
+    std::cerr << "skytrack sim: " << st.error().message << "\n";
+    return kExitError;
   }
 
   const uint64_t first_seed = o.seed.value_or(static_cast<uint64_t>(sc->seed));
@@ -382,22 +383,17 @@ int run_sim(const SimOptions& o) {
     if (o.duration_s > 0) c += " --duration " + format_number("%g", o.duration_s);
     return c + " --output " + o.output;
   }();
-  {
-    std::ofstream f(fs::path(o.output) / "summary.json");
-    f << summary.dump(2) << "\n";
-    if (!f) {
-      std::cerr << "skytrack sim: cannot write " << (fs::path(o.output) / "summary.json") << "\n";
-      return kExitError;
-    }
+  if (auto st = io::write_file_atomic((fs::path(o.output) / "summary.json").string(), summary.dump(2) + "\n"); !st) {
+    std::cerr << "skytrack sim: " << st.error().message << "\n";
+    return kExitError;
   }
   if (o.runs > 1) human += closed_loop::aggregate_summary(agg, o.runs, first_seed);
-  {
-    std::ofstream f(fs::path(o.output) / "summary.txt");
-    f << human;
-  }
-  {
-    std::ofstream f(fs::path(o.output) / "table_i.md");
-    f << closed_loop::table_i_markdown(run_jsons);
+  for (const auto& [name, text] : {std::pair<const char*, std::string>{"summary.txt", human},
+                                    {"table_i.md", closed_loop::table_i_markdown(run_jsons)}}) {
+    if (auto st = io::write_file_atomic((fs::path(o.output) / name).string(), text); !st) {
+      std::cerr << "skytrack sim: " << st.error().message << "\n";
+      return kExitError;
+    }
   }
   std::cout << human;
   for (const auto& e : plot_errors) std::cerr << "skytrack sim: " << e << "\n";

@@ -33,6 +33,7 @@
 #include "skytrack/eval/metrics.hpp"
 #include "skytrack/eval/track_log.hpp"
 #include "skytrack/io/frame_source.hpp"
+#include "skytrack/io/atomic_file.hpp"
 #include "skytrack/io/video_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -507,11 +508,8 @@ int run_track(TrackOptions opt) {
   j["stopped_by_user"] = stopped_by_user;
   j["error"] = run_error.empty() ? nlohmann::json(nullptr) : nlohmann::json(run_error);
   const fs::path summary_path = out_dir / "summary.json";
-  {
-    std::ofstream sj(summary_path, std::ios::trunc);
-    sj << j.dump(2) << "\n";
-    if (!sj) run_error += (run_error.empty() ? "" : "; ") + std::string("cannot write ") + summary_path.string();
-  }
+  if (auto st = io::write_file_atomic(summary_path.string(), j.dump(2) + "\n"); !st)
+    run_error += (run_error.empty() ? "" : "; ") + st.error().message;
 
   std::cout << "skytrack track: " << opt.tracker << " on " << source->describe() << "\n";
   std::cout << "  frames " << track_log.rows() << " (from frame " << init_index << "): tracking " << track_log.tracking()

@@ -11,6 +11,7 @@
 #include "overlay.hpp"
 #include "skytrack/core/params.hpp"
 #include "skytrack/eval/track_log.hpp"
+#include "skytrack/io/atomic_file.hpp"
 #include "skytrack/io/video_writer.hpp"
 #include "skytrack/onboard/csv_log.hpp"
 #include "skytrack/onboard/kinematic_vehicle.hpp"
@@ -189,10 +190,8 @@ int run_track_pipeline(PipelineTrackInputs in) {
   }
   j["interrupted"] = g_pipeline_stop != 0;
   j["error"] = run_error.empty() ? nlohmann::json(nullptr) : nlohmann::json(run_error);
-  {
-    std::ofstream sj(in.out_dir / "summary.json", std::ios::trunc);
-    sj << j.dump(2) << "\n";
-  }
+  if (auto st = io::write_file_atomic((in.out_dir / "summary.json").string(), j.dump(2) + "\n"); !st && run_error.empty())
+    run_error = st.error().message;
   std::cout << "skytrack track --pipeline: " << in.tracker_name << " on " << session.describe() << "\n  frames "
             << track_log->rows() << ": tracking " << track_log->tracking() << ", uncertain " << track_log->uncertain()
             << ", lost " << track_log->lost() << "\n  wrote " << csv_path.string() << ", " << (*log)->frames_path() << ", "

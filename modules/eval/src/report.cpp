@@ -1,5 +1,6 @@
 #include "skytrack/eval/report.hpp"
 
+#include "skytrack/io/atomic_file.hpp"
 #include "skytrack/io/script.hpp"
 
 #include <fmt/format.h>
@@ -459,11 +460,7 @@ Status write_file(const fs::path& path, const std::string& text, std::vector<std
   std::error_code ec;
   if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
   if (ec) return make_error(ErrorCode::kIoError, path.parent_path().string() + ": cannot create folder: " + ec.message());
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return make_error(ErrorCode::kIoError, path.string() + ": cannot open for writing");
-  out << text;
-  out.close();
-  if (!out) return make_error(ErrorCode::kIoError, path.string() + ": write failed");
+  if (auto st = io::write_file_atomic(path.string(), text); !st) return st;  // a kill leaves the old file or the new
   written.push_back(path.string());
   return {};
 }

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "skytrack/core/params.hpp"
+#include "skytrack/io/atomic_file.hpp"
 #include "skytrack/io/script.hpp"
 
 namespace fs = std::filesystem;
@@ -34,8 +35,7 @@ const std::vector<std::string>& aggregated_keys() {
 }  // namespace
 
 Status write_control_csv(const fs::path& path, const std::vector<ControlRecord>& rows) {
-  std::ofstream f(path);
-  if (!f) return make_error(ErrorCode::kIoError, path.string() + ": cannot open for writing");
+  std::ostringstream f;
   f << "t_s,active,phase,mode,uav_n,uav_e,uav_yaw_deg,uav_alt_m,uav_vn,uav_ve,target_n,target_e,target_vn,target_ve,"
        "est_valid,est_n,est_e,est_vn,est_ve,nav_n,nav_e,true_d_m,est_d_m,d_min_m,d_max_m,cmd_vx,cmd_vy,"
        "cmd_yaw_rate_deg_s,gimbal_pitch_deg,gimbal_yaw_deg\n";
@@ -52,13 +52,11 @@ Status write_control_csv(const fs::path& path, const std::vector<ControlRecord>&
       << rad_to_deg(c.command.yaw_rate_rad_s) << ',' << rad_to_deg(c.gimbal_pitch_rad) << ','
       << rad_to_deg(c.gimbal_yaw_rad) << '\n';
   }
-  if (!f) return make_error(ErrorCode::kIoError, path.string() + ": write failed");
-  return ok_status();
+  return io::write_file_atomic(path.string(), f.str());
 }
 
 Status write_frames_csv(const fs::path& path, const std::vector<FrameRecord>& rows) {
-  std::ofstream f(path);
-  if (!f) return make_error(ErrorCode::kIoError, path.string() + ": cannot open for writing");
+  std::ostringstream f;
   f << "index,t_capture_s,t_delivered_s,dropped,processed,phase,status,confidence,box_x,box_y,box_w,box_h,"
        "truth_x,truth_y,truth_w,truth_h,truth_cu,truth_cv,truth_in_view,visible_fraction,measured,correct\n";
   f << std::setprecision(4) << std::fixed;
@@ -70,8 +68,7 @@ Status write_frames_csv(const fs::path& path, const std::vector<FrameRecord>& ro
       << ',' << r.truth_center_px.x() << ',' << r.truth_center_px.y() << ',' << (r.target_center_in_image ? 1 : 0)
       << ',' << r.visible_fraction << ',' << (r.measured ? 1 : 0) << ',' << (r.correct ? 1 : 0) << '\n';
   }
-  if (!f) return make_error(ErrorCode::kIoError, path.string() + ": write failed");
-  return ok_status();
+  return io::write_file_atomic(path.string(), f.str());
 }
 
 // The metrics of issue 3 (and the extras) as JSON.
@@ -246,16 +243,10 @@ Result<nlohmann::json> write_run(const fs::path& dir, const RunResult& r, const 
   if (auto st = write_frames_csv(dir / "frames.csv", r.frames); !st) return st.error();
   nlohmann::json j = run_json(r, sc, controller, tracker);
   j.update(extra);
-  {
-    std::ofstream f(dir / "summary.json");
-    f << j.dump(2) << "\n";
-    if (!f) return make_error(ErrorCode::kIoError, (dir / "summary.json").string() + ": write failed");
-  }
-  {
-    std::ofstream f(dir / "pipeline_params.yaml");
-    f << dump_params(r.pipeline_params) << "\n";
-    if (!f) return make_error(ErrorCode::kIoError, (dir / "pipeline_params.yaml").string() + ": write failed");
-  }
+  if (auto st = io::write_file_atomic((dir / "summary.json").string(), j.dump(2) + "\n"); !st) return st.error();
+  std::ostringstream params_yaml;
+  params_yaml << dump_params(r.pipeline_params) << "\n";
+  if (auto st = io::write_file_atomic((dir / "pipeline_params.yaml").string(), params_yaml.str()); !st) return st.error();
   return j;
 }
 
