@@ -41,6 +41,7 @@ std::vector<FrameScore> score_frames(std::span<const MaybeBox> gt, std::span<con
   std::vector<FrameScore> out(gt.size());
   for (std::size_t i = 0; i < gt.size(); ++i) {
     FrameScore& s = out[i];
+    s.sequence_start = i == 0;
     s.gt_present = gt[i].has_value();
     s.predicted = pred[i].has_value() && is_valid_box(*pred[i]);
     if (s.both()) {
@@ -54,6 +55,66 @@ std::vector<FrameScore> score_frames(std::span<const MaybeBox> gt, std::span<con
   return out;
 }
 
+std::vector<FrameScore> score_frames(std::span<const MaybeBox> gt, std::span<const MaybeBox> pred,
+                                     std::span<const OutputStatus> statuses) {
+  SKYTRACK_CHECK(gt.size() == statuses.size(), "score_frames: ground truth and statuses differ in length");
+  auto out = score_frames(gt, pred);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].status = statuses[i];
+  return out;
+}
+
+namespace {
+
+double median_of(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t mid = v.size() / 2;
+  return v.size() % 2 == 1 ? v[mid] : 0.5 * (v[mid - 1] + v[mid]);
+}
+
+void set_recovery_stats(Metrics& m) {
+  if (m.recovery_frames.empty()) return;
+  double sum = 0.0;
+  for (int f : m.recovery_frames) sum += f;
+  m.mean_recovery_frames = sum / static_cast<double>(m.recovery_frames.size());
+  m.median_recovery_frames = median_of(m.recovery_frames);
+}
+
+// Failures and their time to recover (metrics.hpp): armed by an on-target frame, started by an
+// off-target frame, ended by the next on-target frame; a sequence start closes an open failure as
+// never recovered and disarms.
+void count_failures(std::span<const FrameScore> frames, Metrics& m) {
+  bool armed = false;
+  std::optional<int> failure_start;
+  for (int i = 0; i < static_cast<int>(frames.size()); ++i) {
+    const FrameScore& f = frames[static_cast<std::size_t>(i)];
+    if (f.sequence_start) {
+      if (failure_start) ++m.unrecovered_failures;
+      failure_start.reset();
+      armed = false;
+    }
+    if (f.on_target()) {
+      if (failure_start) {
+        m.recovery_frames.push_back(i - *failure_start);
+        ++m.recovered_failures;
+        failure_start.reset();
+      }
+      armed = true;
+    } else if (f.off_target() && armed && !failure_start) {
+      failure_start = i;
+      ++m.failures;
+    }
+  }
+  if (failure_start) ++m.unrecovered_failures;
+  set_recovery_stats(m);
+}
+
+}  // namespace
+
+std::optional<double> frames_to_s(const std::optional<double>& frames, double frame_rate_hz) {
+  if (!frames || !(frame_rate_hz > 0.0)) return std::nullopt;
+  return *frames / frame_rate_hz;
+}
+
 Metrics summarise(std::span<const FrameScore> frames) {
   Metrics m;
   m.frames = static_cast<int>(frames.size());
@@ -62,7 +123,11 @@ Metrics summarise(std::span<const FrameScore> frames) {
   std::array<int, kPrecisionThresholds> p_count{};
   std::array<int, kNormPrecisionThresholds> n_count{};
   double cle_sum = 0.0, state_sum = 0.0, iou_sum = 0.0;
+  int confident_wrong = 0;
+  bool statuses_known = true;
   for (const auto& f : frames) {
+    statuses_known = statuses_known && f.status != OutputStatus::kUnknown;
+    confident_wrong += f.confident_wrong() ? 1 : 0;
     m.gt_present_frames += f.gt_present ? 1 : 0;
     m.predicted_frames += f.predicted ? 1 : 0;
     state_sum += f.state_score;
@@ -91,6 +156,11 @@ Metrics summarise(std::span<const FrameScore> frames) {
   m.succeeded_fraction = m.succeeded_frames / n;
   m.state_accuracy = state_sum / n;
   m.mean_iou = iou_sum / n;
+  if (statuses_known) {
+    m.confident_wrong_frames = confident_wrong;
+    m.confident_wrong_fraction = m.gt_present_frames > 0 ? confident_wrong / static_cast<double>(m.gt_present_frames) : 0.0;
+  }
+  count_failures(frames, m);
   return m;
 }
 
@@ -129,13 +199,28 @@ Metrics compute_metrics(std::span<const MaybeBox> gt, std::span<const MaybeBox> 
   return summarise(scores);
 }
 
+Metrics compute_metrics(std::span<const MaybeBox> gt, std::span<const MaybeBox> pred, std::span<const OutputStatus> statuses) {
+  const auto scores = score_frames(gt, pred, statuses);
+  return summarise(scores);
+}
+
 Metrics mean_over_sequences(std::span<const Metrics> per_sequence) {
   Metrics m;
   if (per_sequence.empty()) return m;
   const double n = static_cast<double>(per_sequence.size());
-  double cle_sum = 0.0;
-  int cle_sequences = 0;
+  double cle_sum = 0.0, confident_wrong_fraction_sum = 0.0;
+  int cle_sequences = 0, confident_wrong = 0;
+  bool confident_wrong_known = true;
   for (const auto& s : per_sequence) {
+    confident_wrong_known = confident_wrong_known && s.confident_wrong_frames.has_value();
+    if (s.confident_wrong_frames) {
+      confident_wrong += *s.confident_wrong_frames;
+      confident_wrong_fraction_sum += s.confident_wrong_fraction.value_or(0.0);
+    }
+    m.failures += s.failures;
+    m.recovered_failures += s.recovered_failures;
+    m.unrecovered_failures += s.unrecovered_failures;
+    m.recovery_frames.insert(m.recovery_frames.end(), s.recovery_frames.begin(), s.recovery_frames.end());
     m.frames += s.frames;
     m.gt_present_frames += s.gt_present_frames;
     m.predicted_frames += s.predicted_frames;
@@ -157,6 +242,11 @@ Metrics mean_over_sequences(std::span<const Metrics> per_sequence) {
   m.precision_20px = m.precision[kPrecisionIndex];
   m.norm_precision_0_2 = m.norm_precision[kNormPrecisionIndex];
   if (cle_sequences > 0) m.mean_centre_error_px = cle_sum / cle_sequences;
+  if (confident_wrong_known) {
+    m.confident_wrong_frames = confident_wrong;
+    m.confident_wrong_fraction = confident_wrong_fraction_sum / n;
+  }
+  set_recovery_stats(m);
   return m;
 }
 

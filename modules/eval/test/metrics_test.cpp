@@ -172,5 +172,110 @@ TEST(Metrics, MeanOverSequencesWeighsSequencesEqually) {
   EXPECT_DOUBLE_EQ(summarise(pooled).precision_20px, 0.2);
 }
 
+// The Anti-UAV 2021 challenge's evaluation (ZhaoJ9014/Anti-UAV Eval/test.py `eval`), by hand: an
+// absent frame scores 1 only without a prediction (a "lost" box the tracker kept is a prediction),
+// a present frame its IoU (0 without a prediction); the overall SA is the mean of sequence means.
+TEST(Metrics, StateAccuracyMatchesTheAntiUavChallengeByHand) {
+  const cv::Rect2d g(0, 0, 10, 10), quarter(0, 0, 10, 2.5), corner(5, 5, 10, 10);  // IoU 1, 1/4, 25/175
+  const std::vector<MaybeBox> gt = {g, g, std::nullopt, std::nullopt, g, g};
+  const std::vector<MaybeBox> pred = {g, quarter, std::nullopt, corner, std::nullopt, corner};
+  const Metrics a = compute_metrics(gt, pred);
+  const double sa_a = (1.0 + 0.25 + 1.0 + 0.0 + 0.0 + 25.0 / 175.0) / 6.0;
+  EXPECT_NEAR(a.state_accuracy, sa_a, 1e-12);
+  const Metrics b = compute_metrics(std::vector<MaybeBox>(2, std::nullopt), std::vector<MaybeBox>(2, std::nullopt));
+  EXPECT_DOUBLE_EQ(b.state_accuracy, 1.0);
+  const std::vector<Metrics> both = {a, b};
+  EXPECT_NEAR(mean_over_sequences(both).state_accuracy, 0.5 * (sa_a + 1.0), 1e-12);
+}
+
+TEST(Metrics, ConfidentWrongFramesNeedTheStatusAndAPresentTarget) {
+  using S = OutputStatus;
+  const cv::Rect2d g(0, 0, 10, 10), far(9, 9, 10, 10), gone(50, 50, 10, 10), tenth(0, 0, 1, 10);  // IoU 1, 1/199, 0, 0.1
+  const MaybeBox none;
+  //                                0      1                     2     3     4     5     6     7     8
+  const std::vector<MaybeBox> gt = {g, g, g, g, g, g, none, g, g};
+  const std::vector<MaybeBox> pred = {g, cv::Rect2d(5, 0, 10, 10), far, far, gone, none, g, none, tenth};
+  const std::vector<S> status = {S::kTracking, S::kTracking, S::kTracking,  // exact, IoU 1/3, IoU 1/199: wrong
+                                 S::kUncertain,                             // wrong but not confident
+                                 S::kLost,                                  // a kept lost box: not confident
+                                 S::kLost,                                  // no box, lost
+                                 S::kTracking,                              // target absent: never confident-wrong
+                                 S::kTracking,                              // tracking without a box: wrong
+                                 S::kTracking};                             // IoU exactly 0.1: on target
+  const Metrics m = compute_metrics(gt, pred, status);
+  EXPECT_EQ(m.gt_present_frames, 8);
+  ASSERT_TRUE(m.confident_wrong_frames.has_value());
+  EXPECT_EQ(*m.confident_wrong_frames, 2);  // frames 2 and 7
+  EXPECT_DOUBLE_EQ(*m.confident_wrong_fraction, 2.0 / 8.0);
+  // Without statuses the metric is unknown, not zero; everything else is unchanged.
+  const Metrics no_status = compute_metrics(gt, pred);
+  EXPECT_FALSE(no_status.confident_wrong_frames.has_value());
+  EXPECT_FALSE(no_status.confident_wrong_fraction.has_value());
+  EXPECT_DOUBLE_EQ(no_status.auc, m.auc);
+  EXPECT_DOUBLE_EQ(no_status.state_accuracy, m.state_accuracy);
+  // A sequence with no present frame has fraction 0; the mean needs every sequence's status.
+  const std::vector<MaybeBox> absent(3);
+  const std::vector<S> lost(3, S::kLost);
+  const Metrics empty = compute_metrics(absent, absent, lost);
+  EXPECT_EQ(*empty.confident_wrong_frames, 0);
+  EXPECT_DOUBLE_EQ(*empty.confident_wrong_fraction, 0.0);
+  const std::vector<Metrics> with = {m, empty};
+  const Metrics mean = mean_over_sequences(with);
+  EXPECT_EQ(*mean.confident_wrong_frames, 2);
+  EXPECT_DOUBLE_EQ(*mean.confident_wrong_fraction, 0.5 * 0.25);
+  const std::vector<Metrics> mixed = {m, no_status};
+  EXPECT_FALSE(mean_over_sequences(mixed).confident_wrong_frames.has_value());
+}
+
+TEST(Metrics, FailuresAndTimeToRecover) {
+  const cv::Rect2d g(0, 0, 10, 10), off(9, 9, 10, 10);  // IoU 1, 1/199
+  const MaybeBox none;
+  // frame:                         0     1     2  3    4     5    6  7  8     9  10   11
+  const std::vector<MaybeBox> gt = {none, g, g, g, none, g, g, g, g, g, g, g};
+  const std::vector<MaybeBox> pred = {none, none, g, off, none, off, g, g, none, g, off, off};
+  // 0 absent; 1 off target before the tracker was ever on it: no failure; 2 on target;
+  // 3 failure 1 starts (4 absent, 5 still off), 6 back on: 3 frames; 8 failure 2 (no box while
+  // present), 9 back: 1 frame; 10 failure 3, still open at the end: never recovered.
+  const Metrics m = compute_metrics(gt, pred);
+  EXPECT_EQ(m.failures, 3);
+  EXPECT_EQ(m.recovered_failures, 2);
+  EXPECT_EQ(m.unrecovered_failures, 1);
+  EXPECT_EQ(m.recovery_frames, (std::vector<int>{3, 1}));
+  EXPECT_DOUBLE_EQ(*m.mean_recovery_frames, 2.0);
+  EXPECT_DOUBLE_EQ(*m.median_recovery_frames, 2.0);
+  EXPECT_DOUBLE_EQ(*frames_to_s(m.median_recovery_frames, 10.0), 0.2);
+  EXPECT_FALSE(frames_to_s(m.median_recovery_frames, 0.0).has_value());
+
+  // A sequence that never fails has no recovery time; one lost for good has one unrecovered failure.
+  const Metrics clean = compute_metrics(std::vector<MaybeBox>(4, g), std::vector<MaybeBox>(4, g));
+  EXPECT_EQ(clean.failures, 0);
+  EXPECT_FALSE(clean.mean_recovery_frames.has_value());
+  const std::vector<MaybeBox> long_gt(12, g);
+  std::vector<MaybeBox> long_pred(12, off);
+  long_pred[0] = g;
+  long_pred[11] = g;  // back after 10 frames
+  const Metrics slow = compute_metrics(long_gt, long_pred);
+  EXPECT_EQ(slow.recovery_frames, (std::vector<int>{10}));
+
+  // Mean over sequences: counts summed, time to recover over all recovered failures (3, 1, 10).
+  const std::vector<Metrics> all = {m, clean, slow};
+  const Metrics mean = mean_over_sequences(all);
+  EXPECT_EQ(mean.failures, 4);
+  EXPECT_EQ(mean.recovered_failures, 3);
+  EXPECT_EQ(mean.unrecovered_failures, 1);
+  EXPECT_DOUBLE_EQ(*mean.mean_recovery_frames, 14.0 / 3.0);
+  EXPECT_DOUBLE_EQ(*mean.median_recovery_frames, 3.0);
+
+  // Pooled frames keep sequences apart: the open failure at the end of the first sequence is not
+  // "recovered" by the next sequence's first (initialisation) frame.
+  std::vector<FrameScore> pooled = score_frames(gt, pred);
+  const auto next = score_frames(std::vector<MaybeBox>(2, g), std::vector<MaybeBox>(2, g));
+  pooled.insert(pooled.end(), next.begin(), next.end());
+  const Metrics p = summarise(pooled);
+  EXPECT_EQ(p.failures, 3);
+  EXPECT_EQ(p.recovered_failures, 2);
+  EXPECT_EQ(p.unrecovered_failures, 1);
+}
+
 }  // namespace
 }  // namespace skytrack::eval
