@@ -7,7 +7,11 @@ CURVES_JSON is the curves.json that `skytrack bench` writes: the overall (mean o
 curves of every tracker and their thresholds. Writes success.png, precision.png and
 norm_precision.png into OUTPUT_DIR, in the style of the OTB/pysot plots: one line per tracker,
 legend sorted best first with the success AUC, the precision at 20 px or the normalised precision
-at 0.2.
+at 0.2. Also two bar charts, one bar per tracker, drawn when some tracker has a value:
+confident_wrong.png (share of target-present frames where the tracker said `tracking` with IoU < 0.1)
+and recovery.png (median time to recover after a failure, seconds, labelled with the failures and
+how many never recovered). A tracker without a value (no per-frame status, no recovered failure)
+is labelled "n/a" (or "no failure").
 
 Exit codes: 0 written, 2 bad arguments or input, 3 matplotlib missing.
 """
@@ -64,6 +68,36 @@ def main(argv):
         plt.close(fig)
         return path
 
+    def bars(value_key, ylabel, name, file_name, label_of, missing_label=lambda t: "n/a"):
+        have = [t for t in trackers if t.get(value_key) is not None]
+        if not have:
+            return None
+        names = [t["name"] for t in trackers]
+        values = [t.get(value_key) for t in trackers]
+        fig, ax = plt.subplots(figsize=(max(6.4, 0.8 * len(names) + 2), 4.8), dpi=120)
+        xs = list(range(len(names)))
+        ax.bar(xs, [v if v is not None else 0.0 for v in values],
+               color=[colours[i % len(colours)] for i in xs])
+        top = max(v for v in values if v is not None)
+        for x, t, v in zip(xs, trackers, values):
+            ax.annotate(label_of(t) if v is not None else missing_label(t), (x, v if v is not None else 0.0),
+                        xytext=(0, 3), textcoords="offset points", ha="center", va="bottom", fontsize=8)
+        ax.set_xticks(xs)
+        ax.set_xticklabels(names, rotation=30, ha="right", fontsize=8)
+        ax.set_ylim(0, top * 1.2 if top > 0 else 1.0)
+        ax.set_ylabel(ylabel)
+        ax.set_title(name + (f" on {title}" if title else ""))
+        ax.grid(True, axis="y", color="0.85", linewidth=0.6)
+        fig.tight_layout()
+        path = os.path.join(out_dir, file_name)
+        fig.savefig(path)
+        plt.close(fig)
+        return path
+
+    def recovery_label(t):
+        never = t.get("unrecovered_failures", 0)
+        return f"{t['median_recovery_s']:.2f} s, {t.get('failures', 0)} fail." + (f", {never} never" if never else "")
+
     written = [
         draw("success", "success_auc", th["success_iou"], "Overlap threshold", "Success rate", "Success", "{:.3f}", None),
         draw("precision", "precision_20px", th["precision_px"], "Location error threshold (px)", "Precision",
@@ -71,6 +105,14 @@ def main(argv):
         draw("norm_precision", "norm_precision_0_2", th["norm_precision"], "Normalised location error threshold",
              "Normalised precision", "Normalised precision", "{:.3f}", 0.2),
     ]
+    written += [p for p in (
+        bars("confident_wrong_fraction", "Share of target-present frames",
+             "Confident-wrong frames (status tracking, IoU < 0.1)", "confident_wrong.png",
+             lambda t: f"{100 * t['confident_wrong_fraction']:.1f}%"),
+        bars("median_recovery_s", "Median time to recover (s)", "Time to recover after a failure",
+             "recovery.png", recovery_label,
+             lambda t: "no failure" if not t.get("failures") else f"{t['failures']} fail., none recovered"),
+    ) if p is not None]
     for p in written:
         print(p)
     return 0

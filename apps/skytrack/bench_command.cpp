@@ -26,6 +26,7 @@ struct BenchCliOptions {
   std::vector<std::string> sequences;
   int max_frames = 0;
   std::string lost_box = "empty";
+  double frame_rate_hz = 10.0;  // time to recover in seconds; 10: UAV123_10fps (ground truth carries no rate)
 };
 
 std::string join(const std::vector<std::string>& v, const char* sep = ",") {
@@ -48,6 +49,7 @@ std::string command_line(const BenchCliOptions& o, const std::vector<std::string
   if (!o.sequences.empty()) cmd += " --sequences " + shell_quote(join(o.sequences));
   if (o.max_frames > 0) cmd += " --max-frames " + std::to_string(o.max_frames);
   if (o.lost_box != "empty") cmd += " --lost-box " + o.lost_box;
+  if (o.frame_rate_hz != 10.0) cmd += fmt::format(" --frame-rate-hz {}", o.frame_rate_hz);
   return cmd;
 }
 
@@ -117,6 +119,7 @@ int run_bench(const BenchCliOptions& o) {
   ctx.threads = cv::getNumThreads();
   ctx.plot_script = io::find_script("plot_bench.py", SKYTRACK_SOURCE_DIR);
   ctx.python = io::python_interpreters();
+  ctx.frame_rate_hz = o.frame_rate_hz;
   auto report = eval::write_report(*result, ctx, o.output);
   if (!report) {
     std::cerr << "skytrack bench: cannot write the report: " << report.error().message << "\n";
@@ -167,6 +170,10 @@ void add_bench_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--lost-box", opts->lost_box,
                   "A frame the tracker reports lost counts as no prediction (empty) or as its last box (keep)")
       ->check(CLI::IsMember({"empty", "keep"}))
+      ->capture_default_str();
+  cmd->add_option("--frame-rate-hz", opts->frame_rate_hz,
+                  "Frame rate of the sequences, to report the time to recover after a failure in seconds")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->callback([&run, opts] { run = [opts] { return run_bench(*opts); }; });
 }

@@ -34,6 +34,24 @@ std::string f1(double v) { return std::isfinite(v) ? fmt::format("{:.1f}", v) : 
 std::string f2(double v) { return std::isfinite(v) ? fmt::format("{:.2f}", v) : std::string("-"); }
 std::string pct(double v) { return fmt::format("{:.1f}%", 100.0 * v); }
 std::string opt1(const std::optional<double>& v) { return v ? f1(*v) : std::string("-"); }
+std::string opt2(const std::optional<double>& v) { return v ? f2(*v) : std::string("-"); }
+json opt_json(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+// "12 (3.4%)" or "-" without statuses.
+std::string confident_wrong_cell(const Metrics& m) {
+  if (!m.confident_wrong_frames) return "-";
+  return fmt::format("{} ({})", *m.confident_wrong_frames, pct(m.confident_wrong_fraction.value_or(0.0)));
+}
+
+// "3 (1 never), median 4 fr = 0.40 s"
+std::string recovery_cell(const Metrics& m, double frame_rate_hz) {
+  std::string out = fmt::format("{}", m.failures);
+  if (m.unrecovered_failures > 0) out += fmt::format(" ({} never)", m.unrecovered_failures);
+  if (m.median_recovery_frames)
+    out += fmt::format(", median {} fr = {} s", f1(*m.median_recovery_frames),
+                       opt2(frames_to_s(m.median_recovery_frames, frame_rate_hz)));
+  return out;
+}
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -66,7 +84,7 @@ json curves_json(const Metrics& m) {
   return json{{"success", m.success}, {"precision", m.precision}, {"norm_precision", m.norm_precision}};
 }
 
-json metrics_json(const Metrics& m, bool with_curves) {
+json metrics_json(const Metrics& m, bool with_curves, double frame_rate_hz) {
   json j{{"frames", m.frames},
          {"gt_present_frames", m.gt_present_frames},
          {"predicted_frames", m.predicted_frames},
@@ -79,7 +97,17 @@ json metrics_json(const Metrics& m, bool with_curves) {
          {"succeeded_fraction", m.succeeded_fraction},
          {"state_accuracy", m.state_accuracy},
          {"absent_frames_silent", m.absent_frames_silent},
-         {"mean_iou", m.mean_iou}};
+         {"mean_iou", m.mean_iou},
+         {"confident_wrong_frames", m.confident_wrong_frames ? json(*m.confident_wrong_frames) : json(nullptr)},
+         {"confident_wrong_fraction", opt_json(m.confident_wrong_fraction)},
+         {"failures", m.failures},
+         {"recovered_failures", m.recovered_failures},
+         {"unrecovered_failures", m.unrecovered_failures},
+         {"mean_recovery_frames", opt_json(m.mean_recovery_frames)},
+         {"median_recovery_frames", opt_json(m.median_recovery_frames)},
+         {"mean_recovery_s", opt_json(frames_to_s(m.mean_recovery_frames, frame_rate_hz))},
+         {"median_recovery_s", opt_json(frames_to_s(m.median_recovery_frames, frame_rate_hz))},
+         {"recovery_frames", m.recovery_frames}};
   if (with_curves) j["curves"] = curves_json(m);
   return j;
 }
@@ -121,7 +149,11 @@ const char* kConventions =
     "ground truth, and frames without a prediction, count as failures and stay in the denominator (UAV123 rule). "
     "Mean centre error is over frames with both a ground-truth box and a prediction (seed 004). Succeeded frames: "
     "IoU > 0.5 (seed 004). State accuracy (Anti-UAV, T-MM 2021): IoU on present frames (0 without prediction), 1 on "
-    "absent frames when the tracker gives no prediction. Mean = equal weight per sequence (primary); pooled = all "
+    "absent frames when the tracker gives no prediction (the 2021 challenge's formula, no penalty term). Confident-wrong "
+    "frames: target present, tracker status tracking, IoU < 0.1; fraction of the target-present frames. Failure: the "
+    "target present and no box or IoU < 0.1, after the tracker had been on target (IoU >= 0.1); it ends at the first "
+    "frame back on target (time to recover, frames and seconds at the report's frame rate) or never (open at the "
+    "sequence end). Mean = equal weight per sequence (primary); pooled = all "
     "frames together. Tracker-only time = update() wall time (init excluded); end-to-end fps = frames / (decode + "
     "init + update time).";
 
@@ -138,6 +170,7 @@ json build_summary_json(const BenchResult& r, const ReportContext& ctx) {
                       {"max_frames", r.options.max_frames},
                       {"lost_box", policy_name(r.options.lost_box)}};
   j["conventions"] = kConventions;
+  j["frame_rate_hz"] = ctx.frame_rate_hz;
   j["thresholds"] = thresholds_json();
   j["sequences_evaluated"] = static_cast<int>(r.sequences.size()) - r.failed_sequences();
   j["sequences_failed"] = r.failed_sequences();
@@ -146,8 +179,8 @@ json build_summary_json(const BenchResult& r, const ReportContext& ctx) {
     overall.push_back(json{{"tracker", s.tracker},
                            {"sequences", s.sequences},
                            {"errors", s.errors},
-                           {"mean", metrics_json(s.mean, true)},
-                           {"pooled", metrics_json(s.pooled, true)},
+                           {"mean", metrics_json(s.mean, true, ctx.frame_rate_hz)},
+                           {"pooled", metrics_json(s.pooled, true, ctx.frame_rate_hz)},
                            {"timing", timing_json(s.timing)}});
   j["overall"] = overall;
   json seqs = json::array();
@@ -173,7 +206,7 @@ json build_summary_json(const BenchResult& r, const ReportContext& ctx) {
     json runs = json::array();
     for (const auto& run : seq.runs) {
       json jr{{"tracker", run.tracker},
-              {"metrics", metrics_json(run.metrics, true)},
+              {"metrics", metrics_json(run.metrics, true, ctx.frame_rate_hz)},
               {"timing", timing_json(run.timing)},
               {"lost_frames", run.lost_frames},
               {"uncertain_frames", run.uncertain_frames},
@@ -188,7 +221,7 @@ json build_summary_json(const BenchResult& r, const ReportContext& ctx) {
   return j;
 }
 
-json build_curves_json(const BenchResult& r) {
+json build_curves_json(const BenchResult& r, double frame_rate_hz) {
   const int evaluated = static_cast<int>(r.sequences.size()) - r.failed_sequences();
   json j;
   j["title"] = fmt::format("{} ({} sequences)", fs::path(r.dataset).filename().string().empty() ? r.dataset
@@ -201,11 +234,18 @@ json build_curves_json(const BenchResult& r) {
                             {"success_auc", s.mean.auc},
                             {"precision_20px", s.mean.precision_20px},
                             {"norm_precision_0_2", s.mean.norm_precision_0_2},
+                            {"confident_wrong_fraction", opt_json(s.mean.confident_wrong_fraction)},
+                            {"failures", s.mean.failures},
+                            {"recovered_failures", s.mean.recovered_failures},
+                            {"unrecovered_failures", s.mean.unrecovered_failures},
+                            {"median_recovery_s", opt_json(frames_to_s(s.mean.median_recovery_frames, frame_rate_hz))},
+                            {"mean_recovery_s", opt_json(frames_to_s(s.mean.mean_recovery_frames, frame_rate_hz))},
                             {"success", s.mean.success},
                             {"precision", s.mean.precision},
                             {"norm_precision", s.mean.norm_precision}});
   }
   j["trackers"] = trackers;
+  j["frame_rate_hz"] = frame_rate_hz;
   return j;
 }
 
@@ -213,15 +253,24 @@ json build_curves_json(const BenchResult& r) {
 
 const char* kMetricHeader =
     "frames,gt_present_frames,predicted_frames,success_auc,precision_20px,norm_precision_0_2,mean_centre_error_px,"
-    "centre_error_frames,succeeded_frames,succeeded_fraction,state_accuracy,absent_frames_silent,mean_iou";
+    "centre_error_frames,succeeded_frames,succeeded_fraction,state_accuracy,absent_frames_silent,mean_iou,"
+    "confident_wrong_frames,confident_wrong_fraction,failures,recovered_failures,unrecovered_failures,mean_recovery_frames,"
+    "median_recovery_frames,mean_recovery_s,median_recovery_s";
+constexpr std::size_t kMetricColumns = 22;  // fields in kMetricHeader
 const char* kTimingHeader = "init_ms,median_update_ms,mean_update_ms,tracker_fps,end_to_end_fps";
 
-std::string metric_cells(const Metrics& m) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}", m.frames, m.gt_present_frames, m.predicted_frames, csv_num(m.auc),
+std::string opt_csv(const std::optional<double>& v, int decimals = 6) { return v ? csv_num(*v, decimals) : std::string(); }
+
+std::string metric_cells(const Metrics& m, double frame_rate_hz) {
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", m.frames, m.gt_present_frames, m.predicted_frames, csv_num(m.auc),
                      csv_num(m.precision_20px), csv_num(m.norm_precision_0_2),
                      m.mean_centre_error_px ? csv_num(*m.mean_centre_error_px, 3) : std::string(), m.centre_error_frames,
                      m.succeeded_frames, csv_num(m.succeeded_fraction), csv_num(m.state_accuracy), m.absent_frames_silent,
-                     csv_num(m.mean_iou));
+                     csv_num(m.mean_iou), m.confident_wrong_frames ? std::to_string(*m.confident_wrong_frames) : std::string(),
+                     opt_csv(m.confident_wrong_fraction), m.failures, m.recovered_failures, m.unrecovered_failures,
+                     opt_csv(m.mean_recovery_frames, 3), opt_csv(m.median_recovery_frames, 3),
+                     opt_csv(frames_to_s(m.mean_recovery_frames, frame_rate_hz), 4),
+                     opt_csv(frames_to_s(m.median_recovery_frames, frame_rate_hz), 4));
 }
 
 std::string timing_cells(const Timing& t) {
@@ -229,29 +278,30 @@ std::string timing_cells(const Timing& t) {
                      csv_num(t.tracker_fps, 2), csv_num(t.end_to_end_fps, 2));
 }
 
-std::string overall_csv(const BenchResult& r) {
+std::string overall_csv(const BenchResult& r, double frame_rate_hz) {
   std::string out = std::string("tracker,aggregation,sequences,errors,") + kMetricHeader + "," + kTimingHeader + "\n";
   for (const auto& s : r.overall) {
     for (const auto& [agg, m] : {std::pair<const char*, const Metrics*>{"mean", &s.mean}, {"pooled", &s.pooled}}) {
-      out += fmt::format("{},{},{},{},{},{}\n", csv_field(s.tracker), agg, s.sequences, s.errors, metric_cells(*m), timing_cells(s.timing));
+      out += fmt::format("{},{},{},{},{},{}\n", csv_field(s.tracker), agg, s.sequences, s.errors, metric_cells(*m, frame_rate_hz), timing_cells(s.timing));
     }
   }
   return out;
 }
 
-std::string per_sequence_csv(const BenchResult& r) {
+std::string per_sequence_csv(const BenchResult& r, double frame_rate_hz) {
   std::string out = std::string("sequence,tracker,") + kMetricHeader +
                     ",lost_frames,uncertain_frames,decode_ms," + kTimingHeader + ",error\n";
-  const std::size_t metric_cols = 13, timing_cols = 5;
+  const std::size_t metric_cols = kMetricColumns, timing_cols = 5;
   for (const auto& seq : r.sequences) {
     for (std::size_t t = 0; t < r.trackers.size(); ++t) {
       if (seq.error) {
-        out += csv_field(seq.spec.name) + "," + csv_field(r.trackers[t]) + std::string(metric_cols + 3 + timing_cols, ',') +
+        out += csv_field(seq.spec.name) + "," + csv_field(r.trackers[t]) +
+               std::string(metric_cols + 3 + timing_cols + 1, ',') +  // the cells before `error`, each closed by a comma
                csv_field("sequence failed: " + *seq.error) + "\n";
         continue;
       }
       const TrackerRun& run = seq.runs[t];
-      out += fmt::format("{},{},{},{},{},{},{},{}\n", csv_field(seq.spec.name), csv_field(run.tracker), metric_cells(run.metrics),
+      out += fmt::format("{},{},{},{},{},{},{},{}\n", csv_field(seq.spec.name), csv_field(run.tracker), metric_cells(run.metrics, frame_rate_hz),
                          run.lost_frames, run.uncertain_frames, csv_num(seq.decode_ms, 3), timing_cells(run.timing),
                          run.error ? csv_field(*run.error) : std::string());
     }
@@ -282,7 +332,7 @@ struct Column {
   bool higher_is_better = true;
 };
 
-std::string overall_table(const BenchResult& r, bool pooled) {
+std::string overall_table(const BenchResult& r, bool pooled, double frame_rate_hz) {
   std::vector<const TrackerSummary*> order;
   for (const auto& s : r.overall) order.push_back(&s);
   std::stable_sort(order.begin(), order.end(), [&](const TrackerSummary* a, const TrackerSummary* b) {
@@ -290,13 +340,14 @@ std::string overall_table(const BenchResult& r, bool pooled) {
   });
   std::string out =
       "| Tracker | Success AUC | P@20px | Norm. P@0.2 | Mean CLE (px) | Succeeded frames (IoU>0.5) | State acc. | "
-      "Median ms | Mean ms | Tracker fps | End-to-end fps | Errors |\n"
-      "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+      "Confident-wrong frames | Failures, time to recover | Median ms | Mean ms | Tracker fps | End-to-end fps | Errors |\n"
+      "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const auto* s : order) {
     const Metrics& m = pooled ? s->pooled : s->mean;
-    out += fmt::format("| {} | {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} |\n", md(s->tracker), f3(m.auc),
+    out += fmt::format("| {} | {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} | {} | {} | {} | {} |\n", md(s->tracker), f3(m.auc),
                        f3(m.precision_20px), f3(m.norm_precision_0_2), opt1(m.mean_centre_error_px), pct(m.succeeded_fraction),
-                       m.succeeded_frames, f3(m.state_accuracy), f2(s->timing.median_update_ms), f2(s->timing.mean_update_ms),
+                       m.succeeded_frames, f3(m.state_accuracy), confident_wrong_cell(m), recovery_cell(m, frame_rate_hz),
+                       f2(s->timing.median_update_ms), f2(s->timing.mean_update_ms),
                        f1(s->timing.tracker_fps), f1(s->timing.end_to_end_fps), s->errors);
   }
   return out;
@@ -389,11 +440,14 @@ std::string summary_markdown(const BenchResult& r, const ReportContext& ctx, con
   out += std::string("- Frames reported lost count as: ") +
          (r.options.lost_box == LostBoxPolicy::kKeep ? "the tracker's box (--lost-box keep)" : "no prediction (--lost-box empty)") + "\n";
   if (r.options.max_frames > 0) out += fmt::format("- Only the first {} frames of each sequence (--max-frames)\n", r.options.max_frames);
-  out += "\n## Overall, mean over " + std::to_string(evaluated) + " sequences\n\n" + overall_table(r, false);
+  out += "\n## Overall, mean over " + std::to_string(evaluated) + " sequences\n\n" + overall_table(r, false, ctx.frame_rate_hz);
   out += "\nSucceeded frames: mean share over sequences (total count). Timing columns: all frames of all sequences "
          "(median and mean update() time; tracker fps = updates / update time; end-to-end fps = frames / (decode + init + "
-         "update time)).\n";
-  out += "\n## Overall, all frames pooled\n\n" + overall_table(r, true);
+         "update time)). Confident-wrong frames: count (mean share of target-present frames over sequences; pooled: of all "
+         "target-present frames); \"-\" where the tracker's per-frame status is unknown. Failures: count (never recovered), "
+         "median time to recover over all recovered failures in frames and in seconds at " +
+         fmt::format("{} Hz", ctx.frame_rate_hz) + ".\n";
+  out += "\n## Overall, all frames pooled\n\n" + overall_table(r, true, ctx.frame_rate_hz);
   out += "\n## Plots\n\n";
   for (const auto& p : plot_files) out += "![" + p + "](" + p + ")\n";
   for (const auto& w : plot_warnings) out += "Plots not drawn: " + w + "\n";
@@ -436,6 +490,12 @@ std::string summary_markdown(const BenchResult& r, const ReportContext& ctx, con
                                    [](const TrackerRun& t) { return static_cast<double>(t.metrics.succeeded_frames); }, true});
   out += per_sequence_table(r, "State accuracy (Anti-UAV)", Column{"", [](const TrackerRun& t) { return f3(t.metrics.state_accuracy); },
                                                                     [](const TrackerRun& t) { return t.metrics.state_accuracy; }, true});
+  out += per_sequence_table(r, "Confident-wrong frames (target present, status tracking, IoU < 0.1; share of present frames)",
+                            Column{"", [](const TrackerRun& t) { return confident_wrong_cell(t.metrics); },
+                                   [](const TrackerRun& t) { return t.metrics.confident_wrong_fraction.value_or(NAN); }, false});
+  const double hz = ctx.frame_rate_hz;
+  out += per_sequence_table(r, fmt::format("Failures (IoU < 0.1 after being on target) and time to recover at {} Hz", hz),
+                            Column{"", [hz](const TrackerRun& t) { return recovery_cell(t.metrics, hz); }, {}, false});
   out += per_sequence_table(r, "Frames reported lost", Column{"", [](const TrackerRun& t) { return std::to_string(t.lost_frames); }, {}, true});
   out += per_sequence_table(r, "Median update time (ms)", Column{"", [](const TrackerRun& t) { return f2(t.timing.median_update_ms); },
                                                                   [](const TrackerRun& t) { return t.timing.median_update_ms; }, false});
@@ -486,6 +546,61 @@ std::string read_first_line(const std::string& path, const std::string& key) {
 
 }  // namespace
 
+std::vector<OutputStatus> output_statuses(const std::vector<FrameRecord>& frames) {
+  std::vector<OutputStatus> out;
+  out.reserve(frames.size());
+  for (const auto& f : frames) {
+    switch (f.state) {
+      case FrameState::kInit:
+      case FrameState::kTracking: out.push_back(OutputStatus::kTracking); break;
+      case FrameState::kUncertain: out.push_back(OutputStatus::kUncertain); break;
+      case FrameState::kLost:
+      case FrameState::kNotStarted:
+      case FrameState::kError: out.push_back(OutputStatus::kLost); break;
+    }
+  }
+  return out;
+}
+
+void fill_confident_wrong(BenchResult& result) {
+  const auto scores_of = [](const SequenceRun& seq, const TrackerRun& run) -> std::optional<std::vector<FrameScore>> {
+    if (run.frames.size() != seq.gt.boxes.size() || run.predictions.size() != seq.gt.boxes.size()) return std::nullopt;
+    const auto statuses = output_statuses(run.frames);
+    return score_frames(seq.gt.boxes, run.predictions, statuses);
+  };
+  const auto copy_confident_wrong = [](const Metrics& from, Metrics& to) {
+    to.confident_wrong_frames = from.confident_wrong_frames;
+    to.confident_wrong_fraction = from.confident_wrong_fraction;
+  };
+  for (auto& seq : result.sequences) {
+    if (seq.error) continue;
+    for (auto& run : seq.runs) {
+      if (run.metrics.confident_wrong_frames) continue;
+      if (const auto scores = scores_of(seq, run)) copy_confident_wrong(summarise(*scores), run.metrics);
+    }
+  }
+  for (std::size_t t = 0; t < result.overall.size(); ++t) {
+    TrackerSummary& s = result.overall[t];
+    if (s.mean.confident_wrong_frames && s.pooled.confident_wrong_frames) continue;
+    std::vector<Metrics> per_sequence;
+    std::vector<FrameScore> pooled;
+    bool complete = true;
+    for (const auto& seq : result.sequences) {
+      if (seq.error || t >= seq.runs.size()) continue;
+      const auto scores = scores_of(seq, seq.runs[t]);
+      if (!scores) {
+        complete = false;
+        break;
+      }
+      per_sequence.push_back(seq.runs[t].metrics);
+      pooled.insert(pooled.end(), scores->begin(), scores->end());
+    }
+    if (!complete) continue;
+    copy_confident_wrong(mean_over_sequences(per_sequence), s.mean);
+    copy_confident_wrong(summarise(pooled), s.pooled);
+  }
+}
+
 Status render_plots(const std::vector<std::string>& interpreters, const std::string& script, const std::string& curves_json,
                     const std::string& output_dir) {
   return io::run_script(interpreters, script, {curves_json, output_dir},
@@ -531,7 +646,9 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
-Result<ReportOutcome> write_report(const BenchResult& result, const ReportContext& context, const std::string& output_dir) {
+Result<ReportOutcome> write_report(const BenchResult& run_result, const ReportContext& context, const std::string& output_dir) {
+  BenchResult result = run_result;
+  fill_confident_wrong(result);
   ReportOutcome outcome;
   const fs::path dir(output_dir);
   std::error_code ec;
@@ -542,11 +659,12 @@ Result<ReportOutcome> write_report(const BenchResult& result, const ReportContex
     for (const auto& run : seq.runs)
       if (auto s = write_file(dir / "results" / run.tracker / (seq.spec.name + ".csv"), predictions_csv(run), outcome.files); !s)
         return s.error();
-  if (auto s = write_file(dir / "per_sequence.csv", per_sequence_csv(result), outcome.files); !s) return s.error();
-  if (auto s = write_file(dir / "overall.csv", overall_csv(result), outcome.files); !s) return s.error();
+  const double hz = context.frame_rate_hz;
+  if (auto s = write_file(dir / "per_sequence.csv", per_sequence_csv(result, hz), outcome.files); !s) return s.error();
+  if (auto s = write_file(dir / "overall.csv", overall_csv(result, hz), outcome.files); !s) return s.error();
   if (auto s = write_file(dir / "summary.json", build_summary_json(result, context).dump(2) + "\n", outcome.files); !s) return s.error();
   const fs::path curves = dir / "curves.json";
-  if (auto s = write_file(curves, build_curves_json(result).dump(2) + "\n", outcome.files); !s) return s.error();
+  if (auto s = write_file(curves, build_curves_json(result, hz).dump(2) + "\n", outcome.files); !s) return s.error();
 
   std::vector<std::string> plot_files, plot_warnings;
   if (context.plot_script.empty()) {
@@ -555,7 +673,8 @@ Result<ReportOutcome> write_report(const BenchResult& result, const ReportContex
     plot_warnings.push_back("no sequence was evaluated");
   } else {
     fs::remove(dir / "plot.log", ec);
-    for (const char* p : {"success.png", "precision.png", "norm_precision.png"}) fs::remove(dir / p, ec);
+    for (const char* p : {"success.png", "precision.png", "norm_precision.png", "confident_wrong.png", "recovery.png"})
+      fs::remove(dir / p, ec);
     const Status s = render_plots(context.python, context.plot_script, curves.string(), dir.string());
     if (!s) {
       plot_warnings.push_back(s.error().message);
@@ -566,6 +685,12 @@ Result<ReportOutcome> write_report(const BenchResult& result, const ReportContex
           outcome.files.push_back((dir / p).string());
         } else {
           plot_warnings.push_back(std::string(p) + " was not written by " + context.plot_script);
+        }
+      }
+      for (const char* p : {"confident_wrong.png", "recovery.png"}) {  // drawn only when some tracker has a value
+        if (fs::is_regular_file(dir / p, ec)) {
+          plot_files.push_back(p);
+          outcome.files.push_back((dir / p).string());
         }
       }
     }

@@ -79,7 +79,7 @@ TEST(Report, EndToEndBenchOnASyntheticDataset) {
     EXPECT_TRUE(fs::is_regular_file(out.path() / f)) << f;
   if (test::python_has_matplotlib()) {
     EXPECT_TRUE(written->warnings.empty()) << written->warnings.front();
-    for (const char* f : {"success.png", "precision.png", "norm_precision.png"}) {
+    for (const char* f : {"success.png", "precision.png", "norm_precision.png", "confident_wrong.png"}) {
       EXPECT_TRUE(fs::is_regular_file(out.path() / f)) << f;
       EXPECT_GT(fs::file_size(out.path() / f), 1000u) << f;
     }
@@ -124,6 +124,93 @@ TEST(Report, EndToEndBenchOnASyntheticDataset) {
   EXPECT_NE(md.find("sequence `synthetic/broken`"), std::string::npos);
   EXPECT_NE(md.find("### Success AUC"), std::string::npos);
   EXPECT_NE(md.find("OpenCV threads: 1"), std::string::npos);
+  EXPECT_NE(md.find("### Confident-wrong frames"), std::string::npos);
+  EXPECT_NE(md.find("| Confident-wrong frames | Failures, time to recover |"), std::string::npos);
+  // The runner records statuses, so the report fills the confident-wrong metrics of every run.
+  EXPECT_TRUE(j["overall"][0]["mean"]["confident_wrong_fraction"].is_number());
+  EXPECT_TRUE(j["sequences"][1]["runs"][0]["metrics"]["confident_wrong_frames"].is_number());
+  // Every CSV row has as many fields as its header (no field here holds a comma).
+  for (const char* f : {"overall.csv", "per_sequence.csv"}) {
+    std::ifstream in(out.path() / f);
+    std::string line;
+    std::getline(in, line);
+    const auto fields = std::count(line.begin(), line.end(), ',');
+    while (std::getline(in, line)) {
+      if (line.find('"') == std::string::npos) {
+        EXPECT_EQ(std::count(line.begin(), line.end(), ','), fields) << f << ": " << line;
+      }
+    }
+  }
+}
+
+// A hand-built run with known answers: 6 present frames, init, then tracking on a wrong box (a
+// confident-wrong frame, failure 1 starts), uncertain on it, lost, tracking on target (recovered
+// after 3 frames), tracking on a wrong box to the end (confident-wrong, never recovered).
+TEST(Report, ConfidentWrongAndTimeToRecoverOfAHandBuiltRun) {
+  const cv::Rect2d g(10, 10, 20, 20), far(40, 40, 20, 20);  // IoU 0
+  SequenceRun seq;
+  seq.spec.name = "hand/built";
+  seq.gt.boxes = std::vector<MaybeBox>(6, g);
+  seq.frames = seq.total_frames = 6;
+  seq.size = cv::Size(100, 100);
+  TrackerRun run;
+  run.tracker = "hand";
+  const std::vector<std::pair<FrameState, cv::Rect2d>> frames = {{FrameState::kInit, g},       {FrameState::kTracking, far},
+                                                                 {FrameState::kUncertain, far}, {FrameState::kLost, far},
+                                                                 {FrameState::kTracking, g},    {FrameState::kTracking, far}};
+  for (const auto& [state, box] : frames) {
+    FrameRecord rec;
+    rec.state = state;
+    rec.box_px = box;
+    run.frames.push_back(rec);
+  }
+  run.predictions = predictions_of(run.frames, LostBoxPolicy::kEmpty);
+  run.metrics = compute_metrics(seq.gt.boxes, run.predictions);  // as the runner scores: no statuses
+  EXPECT_FALSE(run.metrics.confident_wrong_frames.has_value());
+  seq.runs.push_back(run);
+  BenchResult result;
+  result.dataset = "hand";
+  result.trackers = {"hand"};
+  result.sequences.push_back(seq);
+  result.overall = summarise_benchmark(result.sequences, result.trackers);
+
+  EXPECT_EQ(output_statuses(run.frames),
+            (std::vector<OutputStatus>{OutputStatus::kTracking, OutputStatus::kTracking, OutputStatus::kUncertain,
+                                       OutputStatus::kLost, OutputStatus::kTracking, OutputStatus::kTracking}));
+  BenchResult filled = result;
+  fill_confident_wrong(filled);
+  const Metrics& m = filled.sequences[0].runs[0].metrics;
+  ASSERT_TRUE(m.confident_wrong_frames.has_value());
+  EXPECT_EQ(*m.confident_wrong_frames, 2);
+  EXPECT_DOUBLE_EQ(*m.confident_wrong_fraction, 2.0 / 6.0);
+  EXPECT_EQ(*filled.overall[0].mean.confident_wrong_frames, 2);
+  EXPECT_DOUBLE_EQ(*filled.overall[0].pooled.confident_wrong_fraction, 2.0 / 6.0);
+  // Failures come from the runner's own scoring (no status needed).
+  EXPECT_EQ(m.failures, 2);
+  EXPECT_EQ(m.recovered_failures, 1);
+  EXPECT_EQ(m.unrecovered_failures, 1);
+  EXPECT_EQ(m.recovery_frames, (std::vector<int>{3}));
+  EXPECT_EQ(filled.overall[0].pooled.failures, 2);
+  EXPECT_DOUBLE_EQ(*filled.overall[0].mean.median_recovery_frames, 3.0);
+
+  TempDir out("report_hand_out");
+  ReportContext ctx = context_for_tests();
+  ctx.plot_script.clear();
+  ctx.frame_rate_hz = 25.0;
+  auto written = write_report(result, ctx, out.str());
+  ASSERT_TRUE(written.ok()) << written.error().message;
+  const auto j = nlohmann::json::parse(read(out.path() / "summary.json"));
+  const auto& jm = j["sequences"][0]["runs"][0]["metrics"];
+  EXPECT_EQ(jm["confident_wrong_frames"], 2);
+  EXPECT_EQ(jm["failures"], 2);
+  EXPECT_EQ(jm["unrecovered_failures"], 1);
+  EXPECT_DOUBLE_EQ(jm["median_recovery_s"].get<double>(), 3.0 / 25.0);
+  EXPECT_DOUBLE_EQ(j["overall"][0]["mean"]["confident_wrong_fraction"].get<double>(), 2.0 / 6.0);
+  EXPECT_DOUBLE_EQ(j["frame_rate_hz"].get<double>(), 25.0);
+  const std::string md = read(out.path() / "summary.md");
+  EXPECT_NE(md.find("| 2 (33.3%) | 2 (1 never), median 3.0 fr = 0.12 s |"), std::string::npos) << md;
+  const std::string csv = read(out.path() / "per_sequence.csv");
+  EXPECT_NE(csv.find(",2,0.333333,2,1,1,3.000,3.000,0.1200,0.1200,"), std::string::npos) << csv;
 }
 
 TEST(Report, MissingPlotScriptOrInterpreterIsAWarningNotAnError) {

@@ -9,6 +9,8 @@
 //   per_sequence.csv   one row per (sequence, tracker)
 //   curves.json        the overall success / precision / normalised precision curves (plot input)
 //   success.png, precision.png, norm_precision.png   OPE plots (when python3 with matplotlib is available)
+//   confident_wrong.png, recovery.png   bar charts per tracker: confident-wrong fraction, median time to
+//                      recover (drawn when some tracker has a value)
 //   results/<tracker>/<sequence>.csv   frame,x,y,w,h,confidence,status for every frame
 
 #include <string>
@@ -26,7 +28,19 @@ struct ReportContext {
   int threads = 1;                      // OpenCV threads during the run
   std::string plot_script;              // path of plot_bench.py; empty = no plots
   std::vector<std::string> python;      // interpreters to try in order (e.g. "python3", "/usr/bin/python3")
+  double frame_rate_hz = 10.0;          // converts time to recover to seconds; 10: the UAV123_10fps sequences
+                                        // (the ground-truth formats carry no frame rate)
 };
+
+// The metrics' view of the runner's per-frame states: init and tracking -> tracking (the init frame
+// is the ground-truth box), uncertain -> uncertain, lost, not started and error -> lost (no output).
+std::vector<OutputStatus> output_statuses(const std::vector<FrameRecord>& frames);
+
+// Fills the confident-wrong metrics (which need per-frame statuses) of every run, and of the
+// per-tracker mean and pooled summaries, from the runs' recorded frame states, where they are not
+// filled yet: the runner scores without statuses today. A run whose frames, predictions and ground
+// truth differ in length is left as it is. write_report calls it on its copy of the result.
+void fill_confident_wrong(BenchResult& result);
 
 struct ReportOutcome {
   std::vector<std::string> files;     // paths written
