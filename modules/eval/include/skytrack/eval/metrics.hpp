@@ -15,8 +15,7 @@
 //    (0 without a prediction); on an absent frame 1 without a prediction, 0 with one (a kept "lost"
 //    box counts as a prediction). The sequence's SA is the mean over all its T frames; the overall SA
 //    is the mean over sequences, as the challenge's `np.mean(overall_performance)`. Not included: the
-//    penalty term -0.2 * (sum_t p_t * d(v_t > 0) / T*)^0.3 that the 3rd Anti-UAV challenge (2023)
-//    added for empty predictions on visible frames.
+//    penalty for empty predictions on visible frames that the 3rd Anti-UAV challenge (2023) added.
 //  - output status (optional, when the caller passes one per frame): what the tracker claimed,
 //    tracking / uncertain / lost.
 // A frame where the target is absent or the tracker gives no box is a failure at every threshold of
@@ -36,8 +35,8 @@
 //  - state accuracy = mean state score over all frames;
 //  - confident-wrong frames (needs the output status): frames where the target is present, the
 //    tracker's status is `tracking` and IoU < 0.1 (kOffTargetIou; a `tracking` frame without a valid
-//    box counts as IoU 0); their fraction is over the target-present frames (0 when there are none). These are
-//    the frames a downstream consumer (estimator, gimbal, strategy) would act on a wrong box;
+//    box counts as IoU 0); their fraction is over the target-present frames (0 when there are none).
+//    These are the frames a downstream consumer (estimator, gimbal, strategy) would act on a wrong box;
 //  - failures and time to recover (no status needed). A frame is "on target" when the target is
 //    present and the prediction has IoU >= 0.1 (kOffTargetIou), "off target" when the target is
 //    present and there is no prediction or IoU < 0.1; absent frames are neither. A failure starts at
