@@ -26,7 +26,8 @@ struct BenchCliOptions {
   std::vector<std::string> sequences;
   int max_frames = 0;
   std::string lost_box = "empty";
-  double fps = 10.0;  // frame rate the trackers are told (eval::BenchOptions::fps)
+  double fps = 10.0;  // frame rate of the sequences: the trackers are told frame i is at i / fps s, and the
+                      // time to recover is reported in seconds (10: UAV123@10fps; the datasets record none)
 };
 
 std::string join(const std::vector<std::string>& v, const char* sep = ",") {
@@ -49,7 +50,7 @@ std::string command_line(const BenchCliOptions& o, const std::vector<std::string
   if (!o.sequences.empty()) cmd += " --sequences " + shell_quote(join(o.sequences));
   if (o.max_frames > 0) cmd += " --max-frames " + std::to_string(o.max_frames);
   if (o.lost_box != "empty") cmd += " --lost-box " + o.lost_box;
-  if (o.fps != 10.0) cmd += " --fps " + std::to_string(o.fps);
+  if (o.fps != 10.0) cmd += fmt::format(" --fps {}", o.fps);
   return cmd;
 }
 
@@ -120,6 +121,7 @@ int run_bench(const BenchCliOptions& o) {
   ctx.threads = cv::getNumThreads();
   ctx.plot_script = io::find_script("plot_bench.py", SKYTRACK_SOURCE_DIR);
   ctx.python = io::python_interpreters();
+  ctx.frame_rate_hz = o.fps;
   auto report = eval::write_report(*result, ctx, o.output);
   if (!report) {
     std::cerr << "skytrack bench: cannot write the report: " << report.error().message << "\n";

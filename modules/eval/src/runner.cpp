@@ -169,11 +169,27 @@ TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::strin
     }
   }
   run.predictions = predictions_of(run.frames, policy);
-  const auto scores = score_frames(sequence.gt.boxes, run.predictions);
+  const auto scores = score_frames(sequence.gt.boxes, run.predictions, output_statuses(run.frames));
   run.metrics = summarise(scores);
   run.absences = absence_episodes(scores);
   run.timing = make_timing(update_ms, init_ms, sequence.decode_ms, n);
   return run;
+}
+
+std::vector<OutputStatus> output_statuses(const std::vector<FrameRecord>& frames) {
+  std::vector<OutputStatus> out;
+  out.reserve(frames.size());
+  for (const auto& f : frames) {
+    switch (f.state) {
+      case FrameState::kInit:
+      case FrameState::kTracking: out.push_back(OutputStatus::kTracking); break;
+      case FrameState::kUncertain: out.push_back(OutputStatus::kUncertain); break;
+      case FrameState::kLost:
+      case FrameState::kNotStarted:
+      case FrameState::kError: out.push_back(OutputStatus::kLost); break;
+    }
+  }
+  return out;
 }
 
 std::vector<TrackerSummary> summarise_benchmark(const std::vector<SequenceRun>& sequences, const std::vector<std::string>& trackers) {
@@ -192,7 +208,7 @@ std::vector<TrackerSummary> summarise_benchmark(const std::vector<SequenceRun>& 
       ++s.sequences;
       s.errors += run.error ? 1 : 0;
       per_sequence.push_back(run.metrics);
-      const auto scores = score_frames(seq.gt.boxes, run.predictions);
+      const auto scores = score_frames(seq.gt.boxes, run.predictions, output_statuses(run.frames));
       pooled.insert(pooled.end(), scores.begin(), scores.end());
       const auto times = update_times(run);
       update_ms.insert(update_ms.end(), times.begin(), times.end());

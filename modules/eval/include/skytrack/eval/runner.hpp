@@ -57,6 +57,10 @@ struct FrameRecord {
   double update_ms = 0.0;     // update() wall time; 0 for frames without an update() call
 };
 
+// The metrics' view of the runner's per-frame states: init and tracking -> tracking (the init frame
+// is the ground-truth box), uncertain -> uncertain, lost, not started and error -> lost (no output).
+std::vector<OutputStatus> output_statuses(const std::vector<FrameRecord>& frames);
+
 struct Timing {
   int updates = 0;               // update() calls timed
   double init_ms = 0.0;
