@@ -14,6 +14,7 @@
 #include "skytrack/core/params.hpp"
 #include "skytrack/core/random.hpp"
 #include "skytrack/vision/kcf_variants.hpp"
+#include "test_images.hpp"
 
 namespace skytrack::vision {
 namespace {
@@ -28,18 +29,7 @@ Timestamp next_t() {
 // Frame k of a 30 Hz clock, as the simulator stamps its captures.
 Timestamp at_30hz(int64_t k) { return Timestamp::from_ns(std::llround(static_cast<double>(k) * 1e9 / 30.0)); }
 
-cv::Mat texture(cv::Size size, uint64_t seed, double blur_sigma, double contrast) {
-  Rng rng(seed, "texture");
-  cv::Mat noise(size, CV_32F);
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x) noise.at<float>(y, x) = float(rng.normal());
-  cv::GaussianBlur(noise, noise, cv::Size(), blur_sigma);
-  cv::Scalar mean, stddev;
-  cv::meanStdDev(noise, mean, stddev);
-  cv::Mat out;
-  noise.convertTo(out, CV_8U, contrast / stddev[0], 128.0 - contrast * mean[0] / stddev[0]);
-  return out;
-}
+using test_images::texture;  // shared with the tests of the parts
 
 cv::Point2d centre_of(const cv::Rect2d& b) { return {b.x + b.width / 2, b.y + b.height / 2}; }
 
