@@ -26,6 +26,7 @@ skytrack_add_test(NAME vision_test
 skytrack_add_test(NAME kcf_test
   SOURCES
     test/fhog_test.cpp
+    test/scale_filter_test.cpp
     test/fft_test.cpp
     test/patch_test.cpp
     test/colour_model_test.cpp

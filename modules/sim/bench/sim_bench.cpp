@@ -11,6 +11,7 @@
 #include <ctime>
 #include <opencv2/core.hpp>
 
+#include "skytrack/core/simd.hpp"
 #include "skytrack/sim/camera_sensor.hpp"
 #include "skytrack/sim/simulator.hpp"
 
@@ -95,7 +96,6 @@ BENCHMARK(BM_DefaultScenarioNoRender)->Arg(180)->Unit(benchmark::kMillisecond)->
 // alternately, ten calls at a time, and the fastest round of each is kept: this machine's speed drifts
 // by a third within minutes, so only interleaved timings compare.
 void BM_MotionBlurVectorVsPortable(benchmark::State& state) {
-  using Path = skytrack::sim::MotionBlurFilter::Path;
   cv::Mat img(360, 640, CV_8UC3), out;
   cv::randu(img, 0, 256);
   const cv::Mat k = skytrack::sim::motion_blur_kernel(skytrack::Vec2(state.range(0) / 2.0, state.range(0) / 8.0));
@@ -104,7 +104,8 @@ void BM_MotionBlurVectorVsPortable(benchmark::State& state) {
   for (auto _ : state) {
     for (int p = 0; p < 2; ++p) {
       const skytrack::Stopwatch sw;
-      for (int i = 0; i < 10; ++i) f.apply(img, k, out, p == 0 ? Path::kBest : Path::kPortable);
+      const skytrack::simd::ScopedIsaOverride isa(p == 0 ? skytrack::simd::best_available() : skytrack::simd::Isa::kPortable);
+      for (int i = 0; i < 10; ++i) f.apply(img, k, out);
       benchmark::DoNotOptimize(out.data);
       best[p] = std::min(best[p], sw.elapsed_s() / 10.0);
     }

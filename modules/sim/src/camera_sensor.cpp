@@ -6,11 +6,12 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+#include "skytrack/core/check.hpp"
+#include "skytrack/core/simd.hpp"
+
+#if defined(SKYTRACK_SIMD_X86)
 #include <immintrin.h>
 #endif
-
-#include "skytrack/core/clones.hpp"
 
 namespace skytrack::sim {
 
@@ -66,22 +67,22 @@ cv::Mat motion_blur_kernel(const Vec2& displacement_px) {
 namespace {
 
 // acc[i] += (src[i] * w) >> 8: the tap's share in 1/256 DN, truncated (pmulhuw on the byte shifted up by
-// 8 bits), so that 16-bit lanes hold the sum.
-SKYTRACK_CLONES_X86_64_LEVELS void accumulate_tap(const uint8_t* __restrict src, uint16_t w, uint16_t* __restrict acc, int n) {
+// 8 bits), so that 16-bit lanes hold the sum. (The portable row loop: the compiler vectorises it for its
+// target; AVX2 hosts take blur_row_avx2.)
+void accumulate_tap(const uint8_t* __restrict src, uint16_t w, uint16_t* __restrict acc, int n) {
   for (int i = 0; i < n; ++i)
     acc[i] = static_cast<uint16_t>(acc[i] + ((static_cast<uint32_t>(src[i]) << 8) * w >> 16));
 }
 
 // out[i] = acc[i] / 256, then acc[i] = the rounding constant for the next row.
-SKYTRACK_CLONES_X86_64_LEVELS void narrow_row(uint16_t* __restrict acc, uint8_t* __restrict out, int n, uint16_t init) {
+void narrow_row(uint16_t* __restrict acc, uint8_t* __restrict out, int n, uint16_t init) {
   for (int i = 0; i < n; ++i) {
     out[i] = static_cast<uint8_t>(acc[i] >> 8);
     acc[i] = init;
   }
 }
 
-#if defined(__x86_64__) && defined(__GNUC__)
-#define SKYTRACK_BLUR_AVX2 1
+#if defined(SKYTRACK_SIMD_X86)
 // One output row, 32 bytes at a time with every tap summed in registers: the row accumulator of the
 // loop below never goes to memory (-?? % of the blur on an AVX2 AMD EPYC). The same sums, so the same
 // bytes: unpacking a byte above a zero byte gives src << 8 in a 16-bit lane, and the unpack's lane
@@ -111,7 +112,8 @@ __attribute__((target("avx2"))) void blur_row_avx2(const uint8_t* const* src, co
 }  // namespace
 
 void MotionBlurFilter::set_taps(const cv::Mat& kernel) {
-  CV_Assert(kernel.type() == CV_32F && kernel.rows % 2 == 1 && kernel.cols % 2 == 1);
+  SKYTRACK_CHECK(kernel.type() == CV_32F && kernel.rows % 2 == 1 && kernel.cols % 2 == 1,
+                 "MotionBlurFilter: the kernel must be CV_32F of odd size (motion_blur_kernel)");
   const int ax = ax_ = kernel.cols / 2, ay = ay_ = kernel.rows / 2;
   // Taps in 1/65536; the rounding error goes to the largest so that they sum to exactly 65536.
   taps_.clear();
@@ -125,21 +127,21 @@ void MotionBlurFilter::set_taps(const cv::Mat& kernel) {
       taps_.push_back({i - ax, j - ay, static_cast<uint32_t>(w)});
       sum += w;
     }
-  CV_Assert(!taps_.empty());
+  SKYTRACK_CHECK(!taps_.empty(), "MotionBlurFilter: the kernel has no positive weight");
   taps_[largest].w = static_cast<uint32_t>(static_cast<int64_t>(taps_[largest].w) + (65536 - sum));
 }
 
-void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out, Path path) {
-  CV_Assert(in.depth() == CV_8U);
-  CV_Assert(in.data != out.data);
+void MotionBlurFilter::apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out) {
+  SKYTRACK_CHECK(in.depth() == CV_8U, "MotionBlurFilter::apply: the image must be 8-bit");
+  SKYTRACK_CHECK(in.data != out.data, "MotionBlurFilter::apply: out must not be in");
   set_taps(kernel);
   cv::copyMakeBorder(in, padded_, ay_, ay_, ax_, ax_, cv::BORDER_REPLICATE);
-  run(in.size(), in.channels(), out, path);
+  run(in.size(), in.channels(), out);
 }
 
-void MotionBlurFilter::apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv::Mat& bgr_out, Path path) {
-  CV_Assert(rgba.type() == CV_8UC4);
-  CV_Assert(rgba.data != bgr_out.data);
+void MotionBlurFilter::apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv::Mat& bgr_out) {
+  SKYTRACK_CHECK(rgba.type() == CV_8UC4, "MotionBlurFilter::apply_rgba: the image must be CV_8UC4");
+  SKYTRACK_CHECK(rgba.data != bgr_out.data, "MotionBlurFilter::apply_rgba: bgr_out must not be rgba");
   set_taps(kernel);
   const int ax = ax_, ay = ay_, W = rgba.cols, H = rgba.rows;
   // The conversion straight into the padded buffer's interior, then its borders replicated as
@@ -148,7 +150,7 @@ void MotionBlurFilter::apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv
   cv::Mat inner = padded_(cv::Rect(ax, ay, W, H));
   const uchar* before = inner.data;
   cv::cvtColor(rgba, inner, cv::COLOR_RGBA2BGR);
-  CV_Assert(inner.data == before);  // written in place, not reallocated
+  SKYTRACK_CHECK(inner.data == before, "MotionBlurFilter::apply_rgba: the conversion reallocated the padded interior");
   for (int y = ay; y < ay + H; ++y) {
     uint8_t* row = padded_.ptr<uint8_t>(y);
     for (int x = 0; x < ax; ++x) std::memcpy(row + 3 * x, row + 3 * ax, 3);
@@ -156,10 +158,10 @@ void MotionBlurFilter::apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv
   }
   for (int y = 0; y < ay; ++y) padded_.row(ay).copyTo(padded_.row(y));
   for (int y = ay + H; y < H + 2 * ay; ++y) padded_.row(ay + H - 1).copyTo(padded_.row(y));
-  run(rgba.size(), 3, bgr_out, path);
+  run(rgba.size(), 3, bgr_out);
 }
 
-void MotionBlurFilter::run(cv::Size size, int cn, cv::Mat& out, Path path) {
+void MotionBlurFilter::run(cv::Size size, int cn, cv::Mat& out) {
   const int ax = ax_, ay = ay_;
   const int type = CV_MAKETYPE(CV_8U, cn);
   if (taps_.size() == 1) {  // all the weight on one tap: a shift
@@ -172,9 +174,8 @@ void MotionBlurFilter::run(cv::Size size, int cn, cv::Mat& out, Path path) {
   const auto init = static_cast<uint16_t>(128 + std::min<std::size_t>(taps_.size() / 2, 127));
   out.create(size, type);
   const int n = size.width * cn;
-#if defined(SKYTRACK_BLUR_AVX2)
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2 && path == Path::kBest) {
+#if defined(SKYTRACK_SIMD_X86)
+  if (simd::active() >= simd::Isa::kAvx2) {
     std::vector<const uint8_t*>& src = tap_rows_;
     std::vector<uint16_t>& w = tap_weights_;
     src.resize(taps_.size());
@@ -214,7 +215,7 @@ ImageNoise::ImageNoise(int width_px, int height_px, uint64_t seed) : seed_(seed)
   auto& engine = rng.engine();
   for (int p = 0; p < kPlanes; ++p) {
     cv::Mat plane(height_px + kSlack, width_px + kSlack, CV_8SC3);
-    CV_Assert(plane.isContinuous());
+    SKYTRACK_CHECK(plane.isContinuous(), "ImageNoise: a new noise plane is not continuous");
     auto* z = plane.ptr<int8_t>();
     const std::size_t n = plane.total() * 3;
     for (std::size_t i = 0; i < n; i += 4) {
@@ -230,8 +231,8 @@ namespace {
 // The fused exposure-and-noise pass over one row of interleaved BGR bytes:
 //   e = min(255, rint(gain * in)),  out = clamp(rint(e + sqrt(var0 + var_per_dn * e) * z / kZScale), 0, 255)
 // in single precision. Every operation is an IEEE-exact one (mul, add, sqrt, round to nearest even by
-// the 1.5 * 2^23 trick) and the file is compiled without FMA contraction, so the AVX-512, AVX2 and SSE2
-// versions (and the scalar tail) give the same bytes: a seed gives the same frames on any x86-64.
+// the 1.5 * 2^23 trick) and the file is compiled without FMA contraction, so the AVX-512, AVX2 and
+// portable versions (and the scalar tails) give the same bytes: a seed gives the same frames on any CPU.
 struct NoiseRow {
   const uint8_t* in;
   const int8_t* z;  // standard normal * kZScale
@@ -252,9 +253,9 @@ inline uint8_t noise_value(uint8_t in, int8_t z, float gain, float var0, float v
   return static_cast<uint8_t>(static_cast<int>(o));
 }
 
-// A plain loop: GCC's vectoriser widens the bytes, converts, takes the square roots and narrows again
-// for each instruction set (16 bytes at a time with AVX-512, 8 with AVX2 and SSE2).
-SKYTRACK_CLONES_X86_64_LEVELS void noise_row(const NoiseRow& r) {
+// The portable version, a plain loop: GCC's vectoriser widens the bytes, converts, takes the square roots
+// and narrows again for the compiler's target (8 bytes at a time with SSE2).
+void noise_row(const NoiseRow& r) {
   const uint8_t* __restrict in = r.in;
   const int8_t* __restrict z = r.z;
   uint8_t* __restrict out = r.out;
@@ -263,13 +264,7 @@ SKYTRACK_CLONES_X86_64_LEVELS void noise_row(const NoiseRow& r) {
   for (int i = 0; i < n; ++i) out[i] = noise_value(in[i], z[i], gain, var0, var_per_dn, z_unit);
 }
 
-// The reference: one value at a time, not vectorised.
-__attribute__((optimize("no-tree-vectorize"))) void noise_row_scalar(const NoiseRow& r) {
-  for (int i = 0; i < r.n; ++i) r.out[i] = noise_value(r.in[i], r.z[i], r.gain, r.var0, r.var_per_dn, r.z_unit);
-}
-
-#if defined(__x86_64__) && defined(__GNUC__)
-#define SKYTRACK_NOISE_AVX512 1
+#if defined(SKYTRACK_SIMD_X86)
 // The same operations, 16 bytes at a time, written out: GCC's vectorisation of the loop above spends
 // much of its time on comparison masks (0.26 -> 0.19 ms a frame here; an AVX2 version written the same
 // way gains nothing). min/max give `a < b ? a : b` here: there is no NaN.
@@ -298,7 +293,6 @@ __attribute__((target("avx512f"))) void noise_row_avx512(const NoiseRow& r) {
 // The same operations 8 at a time, 32 bytes an iteration. GCC's AVX2 clone of the loop above spends most
 // of its time widening and narrowing one byte lane at a time (0.60 -> 0.35 ms a frame on an AVX2-only
 // AMD EPYC). Packing with unsigned saturation is exact: every value is already in [0, 255].
-#define SKYTRACK_NOISE_AVX2 1
 __attribute__((target("avx2"))) inline __m256i noise_lanes_avx2(__m256i in32, __m256i z32, __m256 gain, __m256 var0, __m256 var_per_dn,
                                                               __m256 z_unit) {
   const __m256 magic = _mm256_set1_ps(kRoundMagic), c255 = _mm256_set1_ps(255.0f);
@@ -335,14 +329,24 @@ __attribute__((target("avx2"))) void noise_row_avx2(const NoiseRow& r) {
 }
 #endif
 
+// The version for an instruction-set level: the best written for it or a lower one.
+using NoiseRowFn = void (*)(const NoiseRow&);
+NoiseRowFn noise_row_for([[maybe_unused]] simd::Isa isa) {
+#if defined(SKYTRACK_SIMD_X86)
+  if (isa >= simd::Isa::kAvx512) return &noise_row_avx512;
+  if (isa >= simd::Isa::kAvx2) return &noise_row_avx2;
+#endif
+  return &noise_row;
+}
+
 }  // namespace
 
 void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index,
-                       cv::Mat& bgr_out, Path path) {
-  CV_Assert(rgba.type() == CV_8UC4 || rgba.type() == CV_8UC3);
+                       cv::Mat& bgr_out) {
+  SKYTRACK_CHECK(rgba.type() == CV_8UC4 || rgba.type() == CV_8UC3, "ImageNoise::apply: the image must be CV_8UC4 or CV_8UC3");
   if (rgba.type() == CV_8UC4) cv::cvtColor(rgba, bgr_, cv::COLOR_RGBA2BGR);
   const cv::Mat& in = rgba.type() == CV_8UC4 ? bgr_ : rgba;
-  CV_Assert(in.data != bgr_out.data);
+  SKYTRACK_CHECK(in.data != bgr_out.data, "ImageNoise::apply: bgr_out must not be the input");
   if (noise.read_sigma_dn == 0.0 && noise.shot_gain_dn == 0.0) {
     cv::Mat lut(1, 256, CV_8U);
     for (int i = 0; i < 256; ++i) lut.at<uint8_t>(i) = cv::saturate_cast<uint8_t>(gain * i);
@@ -352,19 +356,15 @@ void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams&
   const uint64_t h = splitmix64(seed_ ^ splitmix64(frame_index + 0x51ED5EEDull));
   const cv::Mat& plane = planes_[h % kPlanes];
   const int ox = static_cast<int>((h >> 8) % (kSlack + 1)), oy = static_cast<int>((h >> 24) % (kSlack + 1));
-  CV_Assert(plane.cols >= rgba.cols + ox && plane.rows >= rgba.rows + oy);
+  SKYTRACK_CHECK(plane.cols >= rgba.cols + ox && plane.rows >= rgba.rows + oy,
+                 "ImageNoise::apply: the image is larger than the size the noise was made for");
   bgr_out.create(rgba.rows, rgba.cols, CV_8UC3);
   NoiseRow r{nullptr, nullptr, nullptr, rgba.cols * 3,
              static_cast<float>(gain),
              static_cast<float>(noise.read_sigma_dn * noise.read_sigma_dn),
              static_cast<float>(noise.shot_gain_dn),
              static_cast<float>(1.0 / kZScale)};
-  void (*row)(const NoiseRow&) = path == Path::kPortable ? &noise_row_scalar : &noise_row;
-#if defined(SKYTRACK_NOISE_AVX512)
-  static const bool avx512 = __builtin_cpu_supports("avx512f"), avx2 = __builtin_cpu_supports("avx2");
-  if (path == Path::kBest && avx512) row = &noise_row_avx512;
-  else if (path == Path::kBest && avx2) row = &noise_row_avx2;
-#endif
+  const NoiseRowFn row = noise_row_for(simd::active());
   for (int y = 0; y < rgba.rows; ++y) {
     r.in = in.ptr<uint8_t>(y);
     r.z = plane.ptr<int8_t>(y + oy) + 3 * ox;
@@ -374,7 +374,7 @@ void ImageNoise::apply(const cv::Mat& rgba, double gain, const ImageNoiseParams&
 }
 
 double mean_level(const cv::Mat& rgba) {
-  CV_Assert(rgba.type() == CV_8UC4 || rgba.type() == CV_8UC3);
+  SKYTRACK_CHECK(rgba.type() == CV_8UC4 || rgba.type() == CV_8UC3, "mean_level: the image must be CV_8UC4 or CV_8UC3");
   const int cn = rgba.channels();
   double sum = 0.0;
   int n = 0;

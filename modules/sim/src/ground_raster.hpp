@@ -18,6 +18,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "skytrack/core/simd.hpp"
 #include "skytrack/sim/renderer.hpp"
 
 namespace skytrack::sim::detail {
@@ -31,10 +32,13 @@ class GroundRaster {
   // Writes the lit ground into every pixel of `rgba` (CV_8UC4, RGBA, row 0 = top) whose alpha is 0 and
   // whose ray meets the ground quad; other pixels are left as they are. clip_from_world is the matrix
   // given to OpenGL (pixel (u, v) is at window (u + 0.5, v + 0.5)).
-  // `path` picks the shading code: the fastest this CPU runs (AVX2 gathers, else SSE2), or the portable
-  // C++ that other architectures compile (the same bytes; a test compares them).
-  enum class ShadePath { kBest, kPortable };
-  void draw(const Eigen::Matrix4d& clip_from_world, float light, cv::Mat& rgba, ShadePath path = ShadePath::kBest) const;
+  // simd::active() picks the code of both passes: the coordinates for x86-64-v4, v3 or portable (v3 and
+  // v4 contract multiply-adds into FMA, so a few texel positions differ by a rounding), the shading with
+  // AVX2, SSE2 or portable C++ (the same bytes from the same coordinates). Tests compare every level the
+  // host runs with the portable one, each pass alone through the overload below.
+  void draw(const Eigen::Matrix4d& clip_from_world, float light, cv::Mat& rgba) const;
+  // The same with the level of each pass given (both must be available: simd::available_isas()).
+  void draw(const Eigen::Matrix4d& clip_from_world, float light, cv::Mat& rgba, simd::Isa coordinate_isa, simd::Isa shade_isa) const;
 
  private:
   // Mip chain of a power-of-two texture in one image: level 0 at the left, levels 1.. stacked to its

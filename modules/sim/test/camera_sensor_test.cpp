@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "skytrack/core/simd.hpp"
 
 namespace skytrack::sim {
 namespace {
@@ -50,22 +53,37 @@ TEST(ImageNoise, FramesAreReproducibleAndDiffer) {
   EXPECT_GT(cv::norm(a1, a2, cv::NORM_L1), 0.0);
 }
 
-TEST(ImageNoise, VectorisedPassGivesThePortableBytes) {
+// The noise pass under every instruction-set level this host runs (AVX-512 and AVX2 intrinsics, the
+// portable loop) gives the portable bytes.
+TEST(ImageNoise, EveryIsaGivesThePortableBytes) {
   // Every input level, odd widths (vector tails), gains that saturate, and the clipping at 0 and 255.
   cv::Mat img(37, 203, CV_8UC4);
   cv::randu(img, 0, 256);
   for (int x = 0; x < 256 && x < img.cols; ++x) img.at<cv::Vec4b>(0, x) = cv::Vec4b(uint8_t(x), uint8_t(255 - x), uint8_t(x), 255);
   ImageNoise n(img.cols, img.rows, 3);
-  for (const double gain : {0.3, 1.0, 1.37, 4.0}) {
-    for (const ImageNoiseParams p : {ImageNoiseParams{}, ImageNoiseParams{8.0, 0.5}}) {
-      for (uint64_t frame = 0; frame < 4; ++frame) {
-        cv::Mat best, portable;
-        n.apply(img, gain, p, frame, best, ImageNoise::Path::kBest);
-        n.apply(img, gain, p, frame, portable, ImageNoise::Path::kPortable);
-        ASSERT_EQ(cv::norm(best, portable, cv::NORM_INF), 0.0) << "gain " << gain << ", frame " << frame;
+  int compared = 0;
+  for (const simd::Isa isa : simd::available_isas()) {
+    SCOPED_TRACE(std::string(simd::to_string(isa)));
+    for (const double gain : {0.3, 1.0, 1.37, 4.0}) {
+      for (const ImageNoiseParams p : {ImageNoiseParams{}, ImageNoiseParams{8.0, 0.5}}) {
+        for (uint64_t frame = 0; frame < 4; ++frame) {
+          cv::Mat got, portable;
+          {
+            const simd::ScopedIsaOverride o(simd::Isa::kPortable);
+            n.apply(img, gain, p, frame, portable);
+          }
+          {
+            const simd::ScopedIsaOverride o(isa);
+            n.apply(img, gain, p, frame, got);
+          }
+          ASSERT_EQ(cv::norm(got, portable, cv::NORM_INF), 0.0) << "gain " << gain << ", frame " << frame;
+          ++compared;
+        }
       }
     }
   }
+  EXPECT_EQ(compared, 32 * static_cast<int>(simd::available_isas().size()));
+  RecordProperty("isas", static_cast<int>(simd::available_isas().size()));
 }
 
 TEST(MotionBlur, KernelIsNormalisedAndAlongTheMotion) {
@@ -98,11 +116,13 @@ TEST(MotionBlur, FilterMatchesTheKernelConvolution) {
   EXPECT_EQ(cv::norm(flat, got, cv::NORM_INF), 0.0);
 }
 
-// The AVX2 rows (every tap summed in registers) give the portable loop's bytes: 1 to 4 channels, widths
-// around the 32-byte step, short and long kernels, saturated and dark images.
-TEST(MotionBlur, VectorAndPortablePathsGiveTheSameBytes) {
+// Under every instruction-set level this host runs, the blur (AVX2 rows with every tap summed in
+// registers, or the portable loop) gives the portable loop's bytes: 1 to 4 channels, widths around the
+// 32-byte step, short and long kernels, saturated and dark images.
+TEST(MotionBlur, EveryIsaGivesThePortableBytes) {
   MotionBlurFilter best, portable;
   int compared = 0;
+  for (const simd::Isa isa : simd::available_isas())
   for (const int cn : {1, 3, 4})
     for (const int width : {5, 32, 43, 640})
       for (const Vec2& d : {Vec2(0.8, 0.1), Vec2(-2.5, 1.5), Vec2(0.3, -7.0), Vec2(12.0, 5.0)}) {
@@ -112,29 +132,36 @@ TEST(MotionBlur, VectorAndPortablePathsGiveTheSameBytes) {
         img.rowRange(4, 8).setTo(cv::Scalar::all(0));
         const cv::Mat k = motion_blur_kernel(d);
         cv::Mat a, b;
-        best.apply(img, k, a, MotionBlurFilter::Path::kBest);
-        portable.apply(img, k, b, MotionBlurFilter::Path::kPortable);
+        {
+          const simd::ScopedIsaOverride o(isa);
+          best.apply(img, k, a);
+        }
+        {
+          const simd::ScopedIsaOverride o(simd::Isa::kPortable);
+          portable.apply(img, k, b);
+        }
         ASSERT_EQ(a.size(), b.size());
-        EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << cn << " " << width << " " << d.transpose();
+        EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << simd::to_string(isa) << " " << cn << " " << width << " " << d.transpose();
         ++compared;
       }
-  EXPECT_EQ(compared, 48);
+  EXPECT_EQ(compared, 48 * static_cast<int>(simd::available_isas().size()));
 }
 
 // Blurring RGBA with the conversion written into the padded buffer gives the bytes of converting to
-// BGR first, then blurring: both paths, shifts (one tap) and long kernels, widths around the 32-byte step.
+// BGR first, then blurring: every level, shifts (one tap) and long kernels, widths around the 32-byte step.
 TEST(MotionBlur, FromRgbaGivesTheBytesOfConvertingFirst) {
   MotionBlurFilter direct, two_step;
   for (const int width : {1, 5, 43, 640})
     for (const Vec2& d : {Vec2(0.8, 0.1), Vec2(0.6, 0.0), Vec2(-2.5, 1.5), Vec2(0.3, -7.0), Vec2(12.0, 5.0)})
-      for (const auto path : {MotionBlurFilter::Path::kBest, MotionBlurFilter::Path::kPortable}) {
+      for (const simd::Isa isa : simd::available_isas()) {
+        const simd::ScopedIsaOverride o(isa);
         cv::Mat rgba(19, width, CV_8UC4);
         cv::randu(rgba, 0, 256);
         const cv::Mat k = motion_blur_kernel(d);
         cv::Mat bgr, want, got;
         cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
-        two_step.apply(bgr, k, want, path);
-        direct.apply_rgba(rgba, k, got, path);
+        two_step.apply(bgr, k, want);
+        direct.apply_rgba(rgba, k, got);
         ASSERT_EQ(got.type(), CV_8UC3);
         ASSERT_EQ(got.size(), want.size());
         EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << width << " " << d.transpose();

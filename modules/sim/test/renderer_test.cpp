@@ -6,8 +6,13 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
 #include "../src/ground_raster.hpp"
 #include "skytrack/core/camera.hpp"
+#include "skytrack/core/simd.hpp"
 
 namespace skytrack::sim {
 namespace {
@@ -112,11 +117,13 @@ TEST(Renderer, GroundTexelLandsOnTheProjectedPixel) {
   RecordProperty("worst_ground_centroid_error_px", std::to_string(worst));
 }
 
-// The CPU ground's shading code: what this CPU runs (AVX2 gathers or SSE2) gives the bytes of the
-// portable C++ that other architectures compile, with and without the detail texture, over mip levels,
-// both wrap modes, saturating light, object pixels (alpha 255) left alone and a width that is not a
-// multiple of the vector width.
-TEST(Renderer, GroundShadingPathsGiveTheSameBytes) {
+// The CPU ground under every instruction-set level this host runs gives the portable C++'s pixels, with
+// and without the detail texture, over mip levels, both wrap modes, saturating light, object pixels
+// (alpha 255) left alone and a width that is not a multiple of the vector width. The shading (AVX2, SSE2)
+// gives the same bytes from the same coordinates. The coordinates for x86-64-v3 and v4 contract
+// multiply-adds into FMA: a few texel positions move by a rounding, so there a few pixels may differ;
+// below v3 they are exact.
+TEST(Renderer, GroundEveryIsaGivesThePortableBytes) {
   cv::Mat macro(200, 300, CV_8UC3), detail(64, 64, CV_8UC3);
   cv::randu(macro, 0, 256);
   cv::randu(detail, 60, 200);
@@ -128,7 +135,7 @@ TEST(Renderer, GroundShadingPathsGiveTheSameBytes) {
       cv::Vec4b& p = objects.at<cv::Vec4b>(y, x);
       p[3] = (x * 7 + y * 13) % 23 == 0 ? 255 : 0;  // a few object pixels
     }
-  int compared = 0;
+  int compared = 0, max_differ = 0;
   for (const bool mirror : {false, true})
     for (const bool with_detail : {false, true}) {
       GroundTexture g;
@@ -146,16 +153,47 @@ TEST(Renderer, GroundShadingPathsGiveTheSameBytes) {
           const Mat3 R_world_cam = rotation_from_ypr(0.3, 0.0, 0.0) * down * Eigen::AngleAxisd(-tilt_rad, Vec3::UnitX()).matrix();
           const Pose3 T_world_cam(R_world_cam, Vec3(3.0, -2.0, -8.0));
           const Eigen::Matrix4d M = clip_from_world(cam, T_world_cam);
-          cv::Mat best = objects.clone(), portable = objects.clone();
-          raster.draw(M, light, best, detail::GroundRaster::ShadePath::kBest);
-          raster.draw(M, light, portable, detail::GroundRaster::ShadePath::kPortable);
-          EXPECT_EQ(cv::norm(best, portable, cv::NORM_INF), 0.0) << mirror << with_detail << tilt_rad << light;
+          cv::Mat portable = objects.clone();
+          {
+            const simd::ScopedIsaOverride o(simd::Isa::kPortable);
+            raster.draw(M, light, portable);
+          }
+          cv::Mat best;
+          for (const simd::Isa isa : simd::available_isas()) {
+            SCOPED_TRACE(std::string(simd::to_string(isa)) + " " + std::to_string(mirror) + std::to_string(with_detail) + " " +
+                         std::to_string(tilt_rad) + " " + std::to_string(light));
+            cv::Mat shaded = objects.clone();
+            raster.draw(M, light, shaded, simd::Isa::kPortable, isa);
+            EXPECT_EQ(cv::norm(shaded, portable, cv::NORM_INF), 0.0);
+            best = objects.clone();
+            raster.draw(M, light, best, isa, simd::Isa::kPortable);
+            cv::Mat differ;
+            cv::compare(best.reshape(1), portable.reshape(1), differ, cv::CMP_NE);
+            const int n_differ = cv::countNonZero(differ);
+            if (isa < simd::Isa::kAvx2) {
+              EXPECT_EQ(n_differ, 0);
+            } else {
+              // At most 0.1 % of the channel values (0.05 % seen), 0.05 DN on average: a bilinear step, or
+              // a neighbouring detail texel (nearest sampling: up to the texture's contrast).
+              EXPECT_LE(n_differ, 4 * static_cast<int>(best.total()) / 1000);
+              EXPECT_LE(cv::norm(best, portable, cv::NORM_L1) / (4.0 * static_cast<double>(best.total())), 0.05);
+            }
+            max_differ = std::max(max_differ, n_differ);
+            const simd::ScopedIsaOverride o(isa);  // draw() takes both levels from simd::active()
+            cv::Mat both = objects.clone(), want = objects.clone();
+            raster.draw(M, light, both);
+            raster.draw(M, light, want, isa, isa);
+            EXPECT_EQ(cv::norm(both, want, cv::NORM_INF), 0.0);
+            best = both;
+          }
           cv::Mat changed;
           cv::compare(best.reshape(1), objects.reshape(1), changed, cv::CMP_NE);
           compared += static_cast<std::size_t>(cv::countNonZero(changed)) > objects.total() / 4 ? 1 : 0;  // the ground was drawn
         }
     }
   EXPECT_EQ(compared, 24);
+  RecordProperty("most_channels_differing_by_fma", std::to_string(max_differ));
+  std::printf("ground: at most %d channel values of %d differ from the portable coordinates\n", max_differ, 4 * 359 * 637);
 }
 
 TEST(Renderer, OccluderHidesTargetInCoverage) {

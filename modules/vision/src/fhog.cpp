@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "skytrack/core/check.hpp"
-#include "skytrack/core/clones.hpp"
+#include "skytrack/core/simd.hpp"
 
 namespace skytrack::vision {
 namespace {
@@ -148,13 +148,14 @@ template <int O>
 
 }  // namespace
 
-// AVX2 and SSE2 versions of the whole computation, picked once at load time: 1.3-1.4x on a 96x96 BGR
-// patch. The helpers above are always_inline because GCC does not inline a function of another target
-// into a clone (called per row, they ran scalar, at twice the old time). "avx2" and not
-// "arch=x86-64-v3", which would also allow FMA and keep them out for the arch mismatch; the file is
-// compiled without FMA contraction anyway, and the vectorised loops only widen element-wise float
-// operations, so both versions give the same bits. (target_clones takes AVX-512 only as an arch=.)
-SKYTRACK_CLONES_AVX2 Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
+// AVX2 and portable versions of the whole computation (compute_avx2, compute_portable below, picked by
+// simd::active()): 1.3-1.4x on a 96x96 BGR patch. This body and the helpers above are always_inline so
+// that GCC compiles them into each version for its target (a function of another target is not inlined,
+// and called per row they ran scalar, at twice the time). "avx2" and not "arch=x86-64-v3", which would
+// also allow FMA and keep them out for the arch mismatch; the file is compiled without FMA contraction
+// anyway, and the vectorised loops only widen element-wise float operations, so both versions give the
+// same bits.
+[[gnu::always_inline]] inline Status Fhog::compute_body(const cv::Mat& image, cv::Mat& out) {
   const int type = image.type();
   if (type != CV_8UC1 && type != CV_8UC3 && type != CV_32FC1)
     return make_error(ErrorCode::kInvalidArgument, "fhog: image must be CV_8UC1, CV_8UC3 or CV_32FC1, got " + cv::typeToString(type));
@@ -299,6 +300,19 @@ SKYTRACK_CLONES_AVX2 Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
     insensitive_channel(hb + std::size_t(o) * plane, hb + std::size_t(o + O) * plane, norm_.data(), dst + std::size_t(bins + o) * plane, plane);
   for (std::size_t c = 0; c < 4 * plane; ++c) tex[c] *= kTextureWeight;
   return {};
+}
+
+Status Fhog::compute_portable(const cv::Mat& image, cv::Mat& out) { return compute_body(image, out); }
+
+#if defined(SKYTRACK_SIMD_X86)
+__attribute__((target("avx2"))) Status Fhog::compute_avx2(const cv::Mat& image, cv::Mat& out) { return compute_body(image, out); }
+#endif
+
+Status Fhog::compute(const cv::Mat& image, cv::Mat& out) {
+#if defined(SKYTRACK_SIMD_X86)
+  if (simd::active() >= simd::Isa::kAvx2) return compute_avx2(image, out);
+#endif
+  return compute_portable(image, out);
 }
 
 }  // namespace skytrack::vision

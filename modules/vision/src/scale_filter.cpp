@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "skytrack/core/check.hpp"
-#include "skytrack/core/clones.hpp"
+#include "skytrack/core/simd.hpp"
 #include "skytrack/vision/fft.hpp"
 
 namespace skytrack::vision {
@@ -115,8 +115,8 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
 
 // The DFT along the scale axis of every feature (column), directly: S is small and odd (17), where
 // cv::dft on d rows of S values cost 136 us a call (16 us here). Real input, so X[S - k] = conj(X[k]).
-// AVX2 and SSE2 versions, picked at load time; the same bits (no FMA: see fhog.cpp).
-SKYTRACK_CLONES_AVX2 void ScaleFilter::transform_scales() {
+// AVX2 and portable versions below, picked by simd::active(); the same bits (no FMA: see fhog.cpp).
+[[gnu::always_inline]] inline void ScaleFilter::transform_scales_body() {
   const int S = features_.rows, d = features_.cols;
   spectra_.create(S, d, CV_32FC2);
   re_.assign(std::size_t(d), 0.0f);
@@ -141,6 +141,22 @@ SKYTRACK_CLONES_AVX2 void ScaleFilter::transform_scales() {
       for (int i = 0; i < d; ++i) mirror[i] = cv::Vec2f(re[i], -im[i]);
     }
   }
+}
+
+void ScaleFilter::transform_scales_portable() { transform_scales_body(); }
+
+#if defined(SKYTRACK_SIMD_X86)
+__attribute__((target("avx2"))) void ScaleFilter::transform_scales_avx2() { transform_scales_body(); }
+#endif
+
+void ScaleFilter::transform_scales() {
+#if defined(SKYTRACK_SIMD_X86)
+  if (simd::active() >= simd::Isa::kAvx2) {
+    transform_scales_avx2();
+    return;
+  }
+#endif
+  transform_scales_portable();
 }
 
 void ScaleFilter::learn(bool first, double rate) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "skytrack/core/random.hpp"
+#include "skytrack/core/simd.hpp"
 
 namespace skytrack::vision {
 namespace {
@@ -224,6 +225,33 @@ TEST(Fhog, RejectsBadInput) {
   s = fhog.compute(cv::Mat(20, 20, CV_16U, cv::Scalar(0)), f);
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().message.find("CV_8UC1"), std::string::npos);
+}
+
+// Under every instruction-set level this host runs (the AVX2 version, the portable one), the same bits:
+// grey, colour and float images, 9 and other orientation counts, sizes that leave vector tails.
+TEST(Fhog, EveryIsaGivesThePortableBits) {
+  int compared = 0;
+  for (const simd::Isa isa : simd::available_isas())
+    for (const int type : {CV_8UC1, CV_8UC3, CV_32FC1})
+      for (const cv::Size size : {cv::Size(96, 96), cv::Size(37, 53), cv::Size(8, 9)})
+        for (const int orientations : {9, 7}) {
+          cv::Mat img = random_image(size, 17 + compared, type);
+          Fhog a(4, orientations), b(4, orientations);
+          cv::Mat fa, fb;
+          {
+            const simd::ScopedIsaOverride o(isa);
+            ASSERT_TRUE(a.compute(img, fa).ok());
+          }
+          {
+            const simd::ScopedIsaOverride o(simd::Isa::kPortable);
+            ASSERT_TRUE(b.compute(img, fb).ok());
+          }
+          ASSERT_EQ(fa.size(), fb.size());
+          EXPECT_EQ(cv::norm(fa, fb, cv::NORM_INF), 0.0) << simd::to_string(isa) << " type " << type << " " << size << " O " << orientations;
+          EXPECT_GT(cv::norm(fa, cv::NORM_L1), 0.0);
+          ++compared;
+        }
+  EXPECT_EQ(compared, 18 * static_cast<int>(simd::available_isas().size()));
 }
 
 }  // namespace

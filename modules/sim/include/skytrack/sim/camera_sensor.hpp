@@ -103,16 +103,16 @@ cv::Mat motion_blur_kernel(const Vec2& displacement_px);
 // only. `out` must not be `in`.
 class MotionBlurFilter {
  public:
-  // `path`: the fastest code this CPU runs (AVX2), or the portable loop (the same bytes; a test compares them).
-  enum class Path { kBest, kPortable };
-  void apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out, Path path = Path::kBest);
+  // With simd::active() at kAvx2 or above, rows of 32 bytes with every tap summed in registers; else the
+  // portable loop (the same bytes; a test compares them under every level the host runs).
+  void apply(const cv::Mat& in, const cv::Mat& kernel, cv::Mat& out);
   // apply() of cvtColor(rgba, COLOR_RGBA2BGR), the same bytes, with the conversion written straight
   // into the padded buffer (one pass over the frame less than converting, then padding).
-  void apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv::Mat& bgr_out, Path path = Path::kBest);
+  void apply_rgba(const cv::Mat& rgba, const cv::Mat& kernel, cv::Mat& bgr_out);
 
  private:
   void set_taps(const cv::Mat& kernel);  // taps_ and the padding ax_, ay_ of a kernel
-  void run(cv::Size size, int channels, cv::Mat& out, Path path);  // the blur of padded_
+  void run(cv::Size size, int channels, cv::Mat& out);  // the blur of padded_
   struct Tap {
     int dx, dy;   // offset of the source pixel from the output pixel
     uint32_t w;   // weight * 65536
@@ -136,10 +136,9 @@ class MotionBlurFilter {
 class ImageNoise {
  public:
   ImageNoise(int width_px, int height_px, uint64_t seed);
-  // `path`: the fastest code this CPU runs, or the plain scalar loop (the same bytes; a test compares them).
-  enum class Path { kBest, kPortable };
-  void apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index, cv::Mat& bgr_out,
-             Path path = Path::kBest);
+  // The row pass for simd::active(): AVX-512 or AVX2 intrinsics, else the portable loop (the same bytes;
+  // a test compares them under every level the host runs).
+  void apply(const cv::Mat& rgba, double gain, const ImageNoiseParams& noise, uint64_t frame_index, cv::Mat& bgr_out);
 
  private:
   static constexpr int kPlanes = 4;

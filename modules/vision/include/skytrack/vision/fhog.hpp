@@ -55,12 +55,17 @@ class Fhog {
   // `out` becomes a continuous CV_32F matrix of (channels() * cells.height) rows and cells.width
   // columns: channel c is the row range [c * cells.height, (c + 1) * cells.height) (see plane()).
   // Errors: an unsupported type, or an image smaller than one cell.
+  // The code for simd::active(): compiled for AVX2 at kAvx2 and above, else portable (the same bits; a
+  // test compares them under every level the host runs).
   Status compute(const cv::Mat& image, cv::Mat& out);
 
   // The rows of channel c in a feature matrix computed for `cells`.
   static cv::Mat plane(const cv::Mat& features, int c, cv::Size cells) { return features.rowRange(c * cells.height, (c + 1) * cells.height); }
 
  private:
+  Status compute_body(const cv::Mat& image, cv::Mat& out);  // compute(), inlined into each version below
+  Status compute_portable(const cv::Mat& image, cv::Mat& out);
+  Status compute_avx2(const cv::Mat& image, cv::Mat& out);  // x86-64 builds only
   int cell_;
   int orientations_;
   std::vector<float> cos_, sin_;

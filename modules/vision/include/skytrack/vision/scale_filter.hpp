@@ -60,7 +60,12 @@ class ScaleFilter {
 
  private:
   void sample(const cv::Mat& image, cv::Point2d centre_px, cv::Size2d target_px);  // fills features_ (S x d) and spectra_
-  void transform_scales();  // spectra_ = DFT of features_ along the scale axis
+  // spectra_ = DFT of features_ along the scale axis, with the code for simd::active(): compiled for AVX2
+  // at kAvx2 and above, else portable (the same bits; a test compares them).
+  void transform_scales();
+  void transform_scales_body();  // inlined into each version below
+  void transform_scales_portable();
+  void transform_scales_avx2();  // x86-64 builds only
   void learn(bool first, double rate);
 
   ScaleFilterParams params_;
