@@ -5,6 +5,9 @@ project(skytrack VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SKYTRACK_BUILD_TESTS "Build the unit tests" ON)
 option(SKYTRACK_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+# Only the portable (plain C++) versions of the vector loops: no x86 intrinsics, no target attributes, so
+# the code compiles for generic x86-64 and for aarch64 (skytrack/core/simd.hpp; the `portable` preset).
+option(SKYTRACK_PORTABLE "Build only the portable vector paths (no intrinsics or target attributes)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SkytrackModule)
