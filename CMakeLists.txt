@@ -19,6 +19,7 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math (libboost-math-dev)
 
 if(SKYTRACK_BUILD_TESTS)
   enable_testing()

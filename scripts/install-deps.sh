@@ -7,6 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config ccache
   libopencv-dev libopencv-contrib-dev          # OpenCV 4.6 with contrib (tracking, video I/O)
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libboost-math-dev                             # chi-square and gamma functions of the consistency checks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib                    # success/precision plots
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # simulator: headless OpenGL on EGL (Mesa llvmpipe)

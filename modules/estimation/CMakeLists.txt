@@ -6,6 +6,7 @@ skytrack_add_module(NAME estimation
     src/imm_ekf.cpp
     src/consistency.cpp
   PUBLIC_DEPS skytrack::core Eigen3::Eigen
+  PRIVATE_DEPS Boost::headers
 )
 
 skytrack_add_test(NAME estimation_test

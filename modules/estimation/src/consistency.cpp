@@ -1,58 +1,28 @@
 #include "skytrack/estimation/consistency.hpp"
 
-#include <cmath>
-#include <limits>
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/special_functions/gamma.hpp>
 
 #include "skytrack/core/check.hpp"
 
 namespace skytrack::estimation {
 
+// Boost.Math throws on a domain error by default; the checks below keep every call inside its domain,
+// so a throw from it would be a bug of ours, which SKYTRACK_CHECK would have named first.
+
 double regularized_gamma_p(double a, double x) {
   SKYTRACK_CHECK(a > 0.0 && x >= 0.0, "regularized_gamma_p needs a > 0 and x >= 0");
-  if (x == 0.0) return 0.0;
-  const double log_prefactor = -x + a * std::log(x) - std::lgamma(a);
-  if (x < a + 1.0) {
-    // Series: P = e^-x x^a / Gamma(a+1) * sum x^n / ((a+1)...(a+n)).
-    double term = 1.0 / a, sum = term;
-    for (int n = 1; n < 10000; ++n) {
-      term *= x / (a + n);
-      sum += term;
-      if (std::abs(term) < std::abs(sum) * 1e-16) break;
-    }
-    return std::min(1.0, sum * std::exp(log_prefactor));
-  }
-  // Continued fraction for Q = 1 - P (modified Lentz).
-  constexpr double tiny = 1e-300;
-  double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
-  for (int i = 1; i < 10000; ++i) {
-    const double an = -i * (i - a);
-    b += 2.0;
-    d = an * d + b;
-    if (std::abs(d) < tiny) d = tiny;
-    c = b + an / c;
-    if (std::abs(c) < tiny) c = tiny;
-    d = 1.0 / d;
-    const double delta = d * c;
-    h *= delta;
-    if (std::abs(delta - 1.0) < 1e-16) break;
-  }
-  return std::max(0.0, 1.0 - std::exp(log_prefactor) * h);
+  return boost::math::gamma_p(a, x);
 }
 
 double chi_square_cdf(double x, double dof) {
   SKYTRACK_CHECK(dof > 0.0, "chi_square_cdf needs dof > 0");
-  return x <= 0.0 ? 0.0 : regularized_gamma_p(0.5 * dof, 0.5 * x);
+  return x <= 0.0 ? 0.0 : boost::math::cdf(boost::math::chi_squared_distribution<double>(dof), x);
 }
 
 double chi_square_quantile(double p, double dof) {
   SKYTRACK_CHECK(p > 0.0 && p < 1.0 && dof > 0.0, "chi_square_quantile needs p in (0, 1) and dof > 0");
-  double lo = 0.0, hi = dof + 10.0 * std::sqrt(2.0 * dof) + 10.0;
-  while (chi_square_cdf(hi, dof) < p) hi *= 2.0;
-  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (chi_square_cdf(mid, dof) < p ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  return boost::math::quantile(boost::math::chi_squared_distribution<double>(dof), p);
 }
 
 Interval anees_interval(int dim, int runs, double confidence) {

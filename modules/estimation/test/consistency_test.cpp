@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "skytrack/core/check.hpp"
 #include "skytrack/core/random.hpp"
 #include "skytrack/estimation/consistency.hpp"
 
@@ -18,6 +21,21 @@ TEST(ChiSquare, QuantilesMatchTables) {
   const Interval i = anees_interval(4, 50);
   EXPECT_NEAR(i.lo, 162.728 / 50, 1e-4);
   EXPECT_NEAR(i.hi, 241.058 / 50, 1e-4);
+}
+
+TEST(ChiSquare, CdfAndGammaMatchClosedFormsAndTables) {
+  // P(1, x) = 1 - e^-x, P(1/2, x) = erf(sqrt(x)); chi-square CDFs at table quantiles.
+  for (const double x : {0.0, 0.01, 0.5, 1.0, 3.0, 20.0}) {
+    EXPECT_NEAR(regularized_gamma_p(1.0, x), 1.0 - std::exp(-x), 1e-14) << x;
+    EXPECT_NEAR(regularized_gamma_p(0.5, x), std::erf(std::sqrt(x)), 1e-14) << x;
+  }
+  EXPECT_NEAR(chi_square_cdf(3.8415, 1), 0.95, 1e-5);
+  EXPECT_NEAR(chi_square_cdf(9.4877, 4), 0.95, 1e-5);
+  EXPECT_NEAR(chi_square_cdf(18.307, 10), 0.95, 1e-5);
+  EXPECT_NEAR(chi_square_cdf(2.5582, 10), 0.01, 1e-5);
+  EXPECT_EQ(chi_square_cdf(-1.0, 3), 0.0);
+  EXPECT_THROW(chi_square_cdf(1.0, 0.0), InvariantError);
+  EXPECT_THROW(chi_square_quantile(1.0, 3.0), InvariantError);
 }
 
 TEST(Nees, AveragesToTheDimensionForSamplesOfTheCovariance) {

@@ -19,9 +19,9 @@ double nees(const Eigen::MatrixBase<DerivedE>& error, const Eigen::MatrixBase<De
   return e.dot(llt.solve(e));
 }
 
-// Regularised lower incomplete gamma function P(a, x), a > 0, x >= 0.
+// Regularised lower incomplete gamma function P(a, x), a > 0, x >= 0 (Boost.Math's gamma_p).
 double regularized_gamma_p(double a, double x);
-// Chi-square distribution with `dof` degrees of freedom: CDF and its inverse (p in (0, 1)).
+// Chi-square distribution with `dof` degrees of freedom: CDF and its inverse (p in (0, 1)), Boost.Math's.
 double chi_square_cdf(double x, double dof);
 double chi_square_quantile(double p, double dof);
 
