@@ -15,5 +15,5 @@ if(SKYTRACK_PORTABLE)
 endif()
 
 skytrack_add_test(NAME core_test
-  SOURCES test/params_test.cpp test/camera_test.cpp test/geometry_test.cpp test/random_test.cpp test/simd_test.cpp
+  SOURCES test/params_test.cpp test/camera_test.cpp test/geometry_test.cpp test/random_test.cpp test/simd_test.cpp test/result_test.cpp
   DEPS skytrack::core)

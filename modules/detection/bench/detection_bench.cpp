@@ -96,7 +96,10 @@ void BM_Detect(benchmark::State& state) {
   std::size_t blobs = 0;
   for (auto _ : state) {
     skytrack::detection::MotionDetector det(p);
-    (void)det.remember(a);
+    if (auto st = det.remember(a); !st) {
+      state.SkipWithError(st.error().describe().c_str());
+      return;
+    }
     auto r = det.detect(b);
     if (!r) {
       state.SkipWithError(r.error().describe().c_str());

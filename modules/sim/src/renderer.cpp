@@ -616,7 +616,7 @@ Status Renderer::render(const Eigen::Matrix4d& clip_from_world, const std::vecto
     glViewport(0, 0, width_, height_);
   }
   rgba_out.create(height_, width_, CV_8UC4);
-  CV_Assert(rgba_out.isContinuous());
+  SKYTRACK_CHECK(rgba_out.isContinuous(), "renderer: a new read-back image is not continuous");
   auto* px = reinterpret_cast<uint32_t*>(rgba_out.data);
   std::fill(px, px + static_cast<std::size_t>(width_) * height_, I.sky_rgba);
   glReadBuffer(GL_COLOR_ATTACHMENT0);

@@ -62,7 +62,10 @@ void run_tracker(benchmark::State& state, const std::string& name) {
   for (auto _ : state) {
     if (k == clip.frames.size()) {
       state.PauseTiming();
-      (void)(*tracker)->init(clip.frames[0], clip.init_box);
+      if (auto st = (*tracker)->init(clip.frames[0], clip.init_box); !st) {
+        state.SkipWithError(st.error().describe().c_str());
+        return;
+      }
       k = 1;
       state.ResumeTiming();
     }

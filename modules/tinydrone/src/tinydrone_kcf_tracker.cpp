@@ -40,9 +40,9 @@ Status TinyDroneKcfTracker::init(const cv::Mat& frame, const cv::Rect2d& box) {
     kcf_ = std::make_unique<vision::KcfTracker>(params_.kcf, name_ + ":kcf");
     if (auto s = kcf_->init(frame, box); !s) return s;
   }
-  (void)optical_flow_.init(grey, box);  // a box without corners leaves it empty, which the consensus handles
+  check_ok(optical_flow_.init(grey, box), "optical flow after validate_init (a box without corners leaves it empty, which the consensus handles)");
   histogram_ready_ = params_.use_histogram && histogram_.init(grey, box).ok();
-  (void)predictor_.init(box);
+  check_ok(predictor_.init(box), "predictor after validate_init (a positive finite box)");
   consensus_.reset();
   size0_px_ = box.size();
   last_output_ = last_confirmed_ = box;
@@ -60,7 +60,7 @@ void TinyDroneKcfTracker::maintain(const cv::Mat& grey, const ConsensusResult& r
   const bool found = r.decision != ConsensusDecision::kPrediction;
   if (params_.use_optical_flow) {
     if (r.confirmed && !r.agrees[kOpticalFlowCandidate]) {
-      (void)optical_flow_.init(grey, out);  // Fig. 2 rule 2, generalised: restart on the confirmed output
+      ignore_failure(optical_flow_.init(grey, out), "Fig. 2 rule 2, generalised: restart on the confirmed output; a degenerate one keeps the old flow");
     } else if (r.agrees[kOpticalFlowCandidate]) {
       optical_flow_.set_box(out);
       if (frames_ % params_.optical_flow.replenish_period_frames == 0) optical_flow_.replenish(grey, out);
@@ -71,7 +71,7 @@ void TinyDroneKcfTracker::maintain(const cv::Mat& grey, const ConsensusResult& r
     histogram_.update_model(out);
   if (params_.use_predictor) {
     if (r.decision == ConsensusDecision::kMutual)
-      (void)predictor_.init(out);  // the prediction was wrong: restart the motion model where the trackers are
+      ignore_failure(predictor_.init(out), "the prediction was wrong: restart the motion model where the trackers are; a degenerate box keeps it");
     else if (found)
       predictor_.correct(out);     // eq. 4-6; on a prediction output the state would not change (see tinydrone)
   }
@@ -116,7 +116,7 @@ Result<vision::TrackOutput> TinyDroneKcfTracker::update(const cv::Mat& frame) {
     r.threshold_px = thr;
     consensus_.reset();
     if (overrule) {
-      (void)kcf_->init(frame, r.output_px);  // a box mostly outside the image cannot be learnt: KCF keeps its state
+      ignore_failure(kcf_->init(frame, r.output_px), "a box mostly outside the image cannot be learnt: KCF keeps its state");
       kcf_dissent_run_ = 0;
     }
   } else {
@@ -197,7 +197,8 @@ Result<vision::TrackOutput> TinyDroneKcfTracker::update_lost(const cv::Mat& fram
   if (!found) {
     // Keep looking: the optical-flow tracker follows what the histogram tracker found, so that the
     // next frame can tell a target (both agree) from a stray match.
-    if (params_.use_optical_flow && trace_.histogram) (void)optical_flow_.init(grey, *trace_.histogram);
+    if (params_.use_optical_flow && trace_.histogram)
+      ignore_failure(optical_flow_.init(grey, *trace_.histogram), "a degenerate histogram box keeps the old flow");
     out.box_px = last_confirmed_;
     out.status = vision::TrackStatus::kLost;
     out.confidence = 0.0;
@@ -207,8 +208,8 @@ Result<vision::TrackOutput> TinyDroneKcfTracker::update_lost(const cv::Mat& fram
   if (!params_.kcf_size) box = resized(box, size0_px_);
   trace_.reacquired = true;
   lost_ = false;
-  if (params_.use_optical_flow) (void)optical_flow_.init(grey, box);
-  (void)predictor_.init(box);
+  if (params_.use_optical_flow) ignore_failure(optical_flow_.init(grey, box), "a degenerate re-detection box keeps the old flow");
+  ignore_failure(predictor_.init(box), "a degenerate re-detection box keeps the old motion model");
   consensus_.reset();
   last_output_ = last_confirmed_ = box;
   out.box_px = box;
@@ -221,7 +222,7 @@ namespace {
 
 void add_variant(vision::TrackerRegistry& registry, const std::string& name, const std::string& description,
                  TinyDroneKcfParams base) {
-  (void)registry.add(name, description, [name, base](const YAML::Node& node) -> Result<std::unique_ptr<vision::Tracker>> {
+  check_ok(registry.add(name, description, [name, base](const YAML::Node& node) -> Result<std::unique_ptr<vision::Tracker>> {
     TinyDroneKcfParams p = base;  // overrides start from the variant's settings
     if (node && !node.IsNull()) {
       if (!node.IsMap()) return make_error(ErrorCode::kInvalidArgument, name + " parameters: expected a map");
@@ -237,7 +238,7 @@ void add_variant(vision::TrackerRegistry& registry, const std::string& name, con
     auto t = TinyDroneKcfTracker::create(p, name);
     if (!t) return t.error();
     return std::unique_ptr<vision::Tracker>(std::move(*t));
-  });
+  }), "registering a built-in tinydrone-kcf tracker (a name taken twice is a bug)");
 }
 
 }  // namespace

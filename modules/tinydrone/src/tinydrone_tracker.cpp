@@ -27,12 +27,12 @@ TinyDroneTracker::TinyDroneTracker(const TinyDroneParams& params, std::string na
 
 void TinyDroneTracker::restart(const cv::Mat& grey, const cv::Rect2d& box) {
   // Every process starts again on box: fresh corners, a fresh model, a predictor at rest.
-  (void)optical_flow_.init(grey, box);  // cannot fail: grey is CV_8UC1 and box has a positive size
+  ignore_failure(optical_flow_.init(grey, box), "grey is CV_8UC1 and box has a positive size: it does not fail");
   if (params_.use_histogram) {
     // A box without corners keeps the previous model rather than none (an empty model finds nothing).
     histogram_ready_ = histogram_.init(grey, box).ok() || histogram_ready_;
   }
-  (void)predictor_.init(box);
+  ignore_failure(predictor_.init(box), "box has a positive size: it does not fail");
   refinement_.reset();
   frames_since_init_ = 0;
   last_output_ = box;
@@ -93,7 +93,7 @@ Result<vision::TrackOutput> TinyDroneTracker::update(const cv::Mat& frame) {
     return out;
   }
 
-  if (r.reinit_optical_flow) (void)optical_flow_.init(grey, r.output_px);  // Fig. 2 rule 2: restart on B_H
+  if (r.reinit_optical_flow) ignore_failure(optical_flow_.init(grey, r.output_px), "Fig. 2 rule 2: restart on B_H; a degenerate one keeps the old flow");
 
   // The output updates the predictor (eq. 4-6 with z = output, eq. 8). On rule 4 the output is the
   // prediction itself: z = H x^- leaves the state unchanged, so we skip the update and let the
@@ -136,7 +136,7 @@ namespace {
 
 void add_variant(vision::TrackerRegistry& registry, const std::string& name, const std::string& description,
                  TinyDroneParams base) {
-  (void)registry.add(name, description, [name, base](const YAML::Node& node) -> Result<std::unique_ptr<vision::Tracker>> {
+  check_ok(registry.add(name, description, [name, base](const YAML::Node& node) -> Result<std::unique_ptr<vision::Tracker>> {
     // Overrides start from the variant's own settings, so an ablation stays an ablation.
     TinyDroneParams p = base;
     if (node && !node.IsNull()) {
@@ -151,7 +151,7 @@ void add_variant(vision::TrackerRegistry& registry, const std::string& name, con
       }
     }
     return std::unique_ptr<vision::Tracker>(std::make_unique<TinyDroneTracker>(p, name));
-  });
+  }), "registering a built-in tinydrone tracker (a name taken twice is a bug)");
 }
 
 }  // namespace

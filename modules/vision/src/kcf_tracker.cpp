@@ -184,7 +184,7 @@ void KcfTracker::extract(const cv::Mat& frame, cv::Point2d centre, double scale,
     cv::cvtColor(patch_, grey_patch_, cv::COLOR_BGR2GRAY);
     hog_input = &grey_patch_;
   }
-  (void)fhog_.compute(*hog_input, hog_);  // the template holds min_template_cells cells: cannot fail
+  check_ok(fhog_.compute(*hog_input, hog_), "KCF: fHOG of the template, which holds min_template_cells cells");
   const int H = fhog_.channels();
   spectra.create(channels_ * cells_.height, cells_.width, CV_32FC2);
   if (channels_ > H) colour_features(patch_);
@@ -686,16 +686,16 @@ void register_kcf_trackers(TrackerRegistry& registry) {
     };
   };
   YAML::Node none(YAML::NodeType::Map);
-  (void)registry.add("kcf",
+  check_ok(registry.add("kcf",
                      "skytrack KCF (Henriques TPAMI 2015): fHOG + colour, Gaussian kernel, sub-cell peak, DSST scale, seed-000 "
                      "loss detection with a colour-evidence occlusion check, and frame-difference re-detection with "
                      "camera-motion compensation",
-                     make("kcf", none));
+                     make("kcf", none)), "registering kcf");
   YAML::Node no_evidence(YAML::NodeType::Map);
   no_evidence["occlusion_evidence_factor"] = 0.0;
-  (void)registry.add("kcf-no-evidence",
+  check_ok(registry.add("kcf-no-evidence",
                      "ablation of kcf: without the colour-evidence occlusion check (loss from the response alone, as seed 000)",
-                     make("kcf-no-evidence", no_evidence));
+                     make("kcf-no-evidence", no_evidence)), "registering kcf-no-evidence");
   YAML::Node onboard(YAML::NodeType::Map);
   onboard["colour_recentre_weight"] = 0.15;
   onboard["keep_reference_peak"] = true;
@@ -708,12 +708,12 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   // camera's frame-to-frame motion is a few pixels, and Lucas-Kanade was 9.6 of the detector's 17 ms.
   onboard["motion"]["max_features"] = 200;
   onboard["motion"]["lk_window_px"] = 15;
-  (void)registry.add("kcf-onboard",
+  check_ok(registry.add("kcf-onboard",
                      "kcf for the onboard closed loop (skytrack sim's default): also re-centres the box on the target's "
                      "colours and keeps the occlusion check's reference peak through a re-detection, which stop the "
                      "drift after partial occlusions, confirms a re-detection over 3 frames and searches twice as far; "
                      "below kcf on the real sequences (docs/BENCHMARKS.md)",
-                     make("kcf-onboard", onboard));
+                     make("kcf-onboard", onboard)), "registering kcf-onboard");
   YAML::Node paper(YAML::NodeType::Map);
   paper["colour_features"] = false;
   paper["window_sigma_factor"] = 0.0;
@@ -723,10 +723,10 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   paper["redetect_scale_levels"] = 0;
   paper["train_on_detection_sample"] = false;
   paper["motion"]["compensate_motion"] = false;
-  (void)registry.add("kcf-paper",
+  check_ok(registry.add("kcf-paper",
                      "ablation of kcf: the paper's KCF (fHOG, cosine window, no scale) with seed 000's loss detection and "
                      "plain frame-difference re-detection",
-                     make("kcf-paper", paper));
+                     make("kcf-paper", paper)), "registering kcf-paper");
 }
 
 }  // namespace skytrack::vision

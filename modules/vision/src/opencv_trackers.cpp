@@ -90,11 +90,13 @@ void register_opencv_trackers(TrackerRegistry& registry) {
   for (const auto& d : defs) {
     const std::string name = d.name;
     auto maker = d.maker;
-    (void)registry.add(name, d.description, [name, maker](const YAML::Node& params) -> Result<std::unique_ptr<Tracker>> {
-      if (params && !params.IsNull() && params.size() > 0)
-        return make_error(ErrorCode::kInvalidArgument, name + " takes no parameters (OpenCV defaults are used)");
-      return std::unique_ptr<Tracker>(std::make_unique<OpenCvTracker>(name, maker));
-    });
+    check_ok(registry.add(name, d.description,
+                          [name, maker](const YAML::Node& params) -> Result<std::unique_ptr<Tracker>> {
+                            if (params && !params.IsNull() && params.size() > 0)
+                              return make_error(ErrorCode::kInvalidArgument, name + " takes no parameters (OpenCV defaults are used)");
+                            return std::unique_ptr<Tracker>(std::make_unique<OpenCvTracker>(name, maker));
+                          }),
+             "registering a built-in OpenCV tracker (a name taken twice is a bug)");
   }
 }
 

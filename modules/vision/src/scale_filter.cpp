@@ -99,7 +99,7 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
     } else {
       sampler_.sample(*base, base_centre, cv::Size2d(rw, rh), model_px_, patch_);
     }
-    (void)fhog_.compute(patch_, hog_);  // model_px_ holds at least one cell: cannot fail
+    check_ok(fhog_.compute(patch_, hog_), "scale filter: fHOG of a model patch, which holds at least one cell");
     if (n == 0) {
       d = int(hog_.total());
       features_.create(S, d, CV_32F);

@@ -3,10 +3,11 @@
 // Library code never exits or prints: it returns a Result whose Error names what was wrong.
 // (C++23 std::expected is not available with GCC 12 in C++20 mode; this is its small subset.)
 
-#include <cassert>
 #include <string>
 #include <utility>
 #include <variant>
+
+#include "skytrack/core/check.hpp"
 
 namespace skytrack {
 
@@ -40,17 +41,23 @@ class [[nodiscard]] Result {
   [[nodiscard]] bool ok() const { return v_.index() == 0; }
   explicit operator bool() const { return ok(); }
 
-  T& value() & { assert(ok()); return std::get<0>(v_); }
-  const T& value() const& { assert(ok()); return std::get<0>(v_); }
-  T&& value() && { assert(ok()); return std::get<0>(std::move(v_)); }
+  // The value; SKYTRACK_CHECK fails (in every build type) on an error.
+  T& value() & { check_value(); return std::get<0>(v_); }
+  const T& value() const& { check_value(); return std::get<0>(v_); }
+  T&& value() && { check_value(); return std::get<0>(std::move(v_)); }
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
 
-  const Error& error() const { assert(!ok()); return std::get<1>(v_); }
+  // The error; SKYTRACK_CHECK fails on a value.
+  const Error& error() const {
+    SKYTRACK_CHECK(!ok(), "Result::error() of a result that holds a value");
+    return std::get<1>(v_);
+  }
 
  private:
+  void check_value() const { SKYTRACK_CHECK(ok(), "Result::value() of an error: " + std::get<1>(v_).describe()); }
   std::variant<T, Error> v_;
 };
 
@@ -61,7 +68,10 @@ class [[nodiscard]] Result<void> {
   Result(Error error) : error_(std::move(error)), ok_(false) {}  // NOLINT(google-explicit-constructor)
   [[nodiscard]] bool ok() const { return ok_; }
   explicit operator bool() const { return ok_; }
-  const Error& error() const { assert(!ok_); return error_; }
+  const Error& error() const {
+    SKYTRACK_CHECK(!ok_, "Status::error() of a success");
+    return error_;
+  }
 
  private:
   Error error_{};
@@ -71,5 +81,17 @@ class [[nodiscard]] Result<void> {
 using Status = Result<void>;
 
 inline Status ok_status() { return {}; }
+
+// For a call that cannot fail by construction (the reason in `what`, e.g. "fHOG of the model patch, which
+// holds at least one cell"): a failure is a broken invariant, so SKYTRACK_CHECK fails with the error.
+template <class T>
+void check_ok(const Result<T>& result, const char* what) {
+  SKYTRACK_CHECK(result.ok(), std::string(what) + ": " + result.error().describe());
+}
+
+// For a call whose failure the caller handles by doing nothing: `why` says why that is correct (e.g.
+// "a box without corners leaves the flow empty, which the consensus handles"). Prefer propagating.
+template <class T>
+void ignore_failure(const Result<T>& /*result*/, const char* /*why*/) {}
 
 }  // namespace skytrack
