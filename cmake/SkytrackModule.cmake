@@ -28,7 +28,9 @@ function(skytrack_add_test)
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${T_NAME} PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
   skytrack_target_defaults(${T_NAME})
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # LP_NUM_THREADS: Mesa's llvmpipe threads, which the renderer checks against RendererParams::threads
+  # (libraries do not set the environment; the default 0 rasterises on the calling thread).
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "LP_NUM_THREADS=0")
 endfunction()
 
 # skytrack_add_benchmark(NAME name SOURCES ... DEPS ...): a Google Benchmark executable (not a test).

@@ -1,10 +1,16 @@
 // skytrack: find, track and follow a target from a drone's camera. See README.md.
 #include <iostream>
 
+#include <cstdlib>
+
 #include "commands.hpp"
 #include "skytrack/core/logging.hpp"
+#include "skytrack/sim/renderer.hpp"
 
 int main(int argc, char** argv) {
+  // Mesa's llvmpipe reads its thread count once, at the first renderer: rasterise on the calling thread
+  // (RendererParams::threads' default) unless the user set it. The renderer checks that they agree.
+  setenv(skytrack::sim::kLlvmpipeThreadsEnv, "0", 0);
   CLI::App app{"skytrack: vision-based target tracking and following for multirotor drones"};
   app.require_subcommand(1);
   std::string log_level = "warn";

@@ -8,11 +8,13 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <ctime>
 #include <opencv2/core.hpp>
 
 #include "skytrack/core/simd.hpp"
 #include "skytrack/sim/camera_sensor.hpp"
+#include "skytrack/sim/renderer.hpp"
 #include "skytrack/sim/simulator.hpp"
 
 namespace {
@@ -121,6 +123,8 @@ BENCHMARK(BM_MotionBlurVectorVsPortable)->Arg(3)->Arg(8)->Arg(16)->Iterations(40
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);  // single-core figures: OpenCV's own pool would spread the image effects
+  // llvmpipe on the calling thread (RendererParams::threads = 0), unless the caller set it.
+  setenv(skytrack::sim::kLlvmpipeThreadsEnv, "0", 0);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

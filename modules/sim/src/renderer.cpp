@@ -76,15 +76,17 @@ void main() {
 struct EglDisplayState {
   EGLDisplay display = EGL_NO_DISPLAY;
   std::string error;
+  std::string lp_num_threads;  // LP_NUM_THREADS when the display was initialised ("" if unset)
 };
 
-// One EGL display for the process, initialised once (LP_NUM_THREADS must be set before this).
-EglDisplayState& egl_display(int threads) {
+// One EGL display for the process, initialised once: Mesa reads LP_NUM_THREADS then (the process sets
+// it before; this library never changes the environment).
+EglDisplayState& egl_display() {
   static EglDisplayState state;
   static std::once_flag once;
-  std::call_once(once, [threads] {
-    const std::string n = std::to_string(threads);
-    setenv("LP_NUM_THREADS", n.c_str(), 1);
+  std::call_once(once, [] {
+    const char* lp = std::getenv(kLlvmpipeThreadsEnv);
+    state.lp_num_threads = lp != nullptr ? lp : "";
     const char* client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     EGLDisplay d = EGL_NO_DISPLAY;
     if (client_ext != nullptr && std::strstr(client_ext, "EGL_MESA_platform_surfaceless") != nullptr) {
@@ -314,8 +316,14 @@ Result<std::unique_ptr<Renderer>> Renderer::create(int width_px, int height_px, 
     return make_error(ErrorCode::kInvalidArgument,
                       "renderer: image size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
                           " is outside 1..8192");
-  EglDisplayState& ds = egl_display(params.threads);
+  EglDisplayState& ds = egl_display();
   if (ds.display == EGL_NO_DISPLAY) return make_error(ErrorCode::kUnsupported, ds.error);
+  if (ds.lp_num_threads != std::to_string(params.threads))
+    return make_error(ErrorCode::kFailedPrecondition,
+                      "renderer: threads " + std::to_string(params.threads) + " needs " + kLlvmpipeThreadsEnv + "=" +
+                          std::to_string(params.threads) + " in the environment before the first renderer (it is " +
+                          (ds.lp_num_threads.empty() ? std::string("unset") : ds.lp_num_threads) +
+                          "; Mesa reads it once; the skytrack app sets 0 unless it is set, CTest sets it for the tests)");
   auto impl = std::make_unique<Impl>();
   impl->display = ds.display;
   if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE)

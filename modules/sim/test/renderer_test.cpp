@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "../src/ground_raster.hpp"
@@ -424,6 +425,19 @@ TEST(Renderer, RejectsBadInput) {
   ASSERT_NE(s.renderer, nullptr);
   EXPECT_FALSE(s.renderer->upload(Mesh{}).ok());
   EXPECT_FALSE(s.renderer->set_ground(GroundTexture{}).ok());
+}
+
+// The library does not set LP_NUM_THREADS (CTest sets 0 for the tests): a thread count that differs
+// from it is refused with a message naming the variable, not silently ignored.
+TEST(Renderer, ThreadsMustMatchTheEnvironment) {
+  const char* lp = std::getenv(kLlvmpipeThreadsEnv);
+  ASSERT_NE(lp, nullptr) << "run through ctest, or set LP_NUM_THREADS=0";
+  RendererParams p;
+  p.threads = std::string(lp) == "3" ? 2 : 3;
+  const auto r = Renderer::create(32, 32, p);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kFailedPrecondition);
+  EXPECT_NE(r.error().message.find("LP_NUM_THREADS"), std::string::npos) << r.error().message;
 }
 
 }  // namespace

@@ -2,11 +2,13 @@
 // Headless OpenGL renderer on EGL (Mesa's surfaceless platform; llvmpipe on machines without a GPU).
 //
 // One OpenGL 3.3 core context per Renderer, used from the thread that calls render(). llvmpipe's own
-// rasteriser threads are set by RendererParams::threads through LP_NUM_THREADS, which Mesa reads when the
-// EGL display is first initialised in the process. The default 0 makes llvmpipe rasterise on the calling
-// thread itself: one render thread in all, on one core, so frame times are comparable and CPU time of the
-// simulation thread is the whole cost (1 would add one worker thread that the caller waits for). The first
-// Renderer created in a process decides it for the whole process.
+// rasteriser threads come from LP_NUM_THREADS, which Mesa reads when the EGL display is first initialised
+// in the process. A library does not change the process environment: the process sets it before the
+// first Renderer (apps/skytrack/main.cpp sets 0 unless it is set; CTest sets 0 for every test), and
+// Renderer::create fails (kFailedPrecondition) when it differs from RendererParams::threads, so the
+// thread count asked for is the one used. The default 0 makes llvmpipe rasterise on the calling thread
+// itself: one render thread in all, on one core, so frame times are comparable and CPU time of the
+// simulation thread is the whole cost (1 would add one worker thread that the caller waits for).
 //
 // Pixels: the projection maps pixel u's centre to window x = u + 0.5 and v to window y = v + 0.5, so the
 // framebuffer's first row read back is the image's top row (no flip) and a point lands exactly where
@@ -31,8 +33,11 @@
 
 namespace skytrack::sim {
 
+// The environment variable Mesa's llvmpipe reads for its rasteriser threads (see above).
+inline constexpr const char* kLlvmpipeThreadsEnv = "LP_NUM_THREADS";
+
 struct RendererParams {
-  int threads = 0;  // llvmpipe worker threads (LP_NUM_THREADS); 0: rasterise on the calling thread (issue 3: one render thread)
+  int threads = 0;  // llvmpipe worker threads (must equal LP_NUM_THREADS); 0: rasterise on the calling thread (issue 3: one render thread)
   bool cull_back_faces = true;  // skip the back faces of closed meshes (Mesh::closed_outward): the same pixels, faster
   template <class V>
   void visit(V& v) {
