@@ -150,7 +150,7 @@ TEST(Geolocation, ProjectingALocatedTargetGivesItsPixelBackWithTheCameraOffset) 
           in.R_world_base = rotation_from_ypr(0.7, pitch_body, roll);
           in.altitude_m = 6.0;
           in.p_body_cam_m = Vec3(0.3, -0.1, 0.2);
-          for (const Vec2 uv : {Vec2(320, 180), Vec2(100, 60), Vec2(600, 330)}) {
+          for (const Vec2& uv : {Vec2(320, 180), Vec2(100, 60), Vec2(600, 330)}) {
             in.uv_px = uv;
             auto rel = locate_target(camera, in);
             if (!rel) continue;

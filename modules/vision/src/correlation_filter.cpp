@@ -73,7 +73,7 @@ void CorrelationFilter::extract(const cv::Mat& frame, cv::Point2d centre, double
     cv::cvtColor(patch_, grey_patch_, cv::COLOR_BGR2GRAY);
     hog_input = &grey_patch_;
   }
-  (void)fhog_.compute(*hog_input, hog_);  // the template holds min_template_cells cells: cannot fail
+  check_ok(fhog_.compute(*hog_input, hog_), "KCF: fHOG of the template, which holds min_template_cells cells");
   const int H = fhog_.channels();
   spectra.create(channels_ * cells_.height, cells_.width, CV_32FC2);
   if (channels_ > H) colour_features(patch_);

@@ -309,7 +309,8 @@ void register_kcf_trackers(TrackerRegistry& registry) {
       return std::unique_ptr<Tracker>(std::move(*t));
     };
   };
-  for (const KcfVariant& v : kcf_variants()) (void)registry.add(v.name, v.description, make(v.name, v.params));
+  for (const KcfVariant& v : kcf_variants())
+    check_ok(registry.add(v.name, v.description, make(v.name, v.params)), "registering a built-in KCF variant (a name taken twice is a bug)");
 }
 
 }  // namespace skytrack::vision

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "skytrack/core/check.hpp"
-#include "skytrack/core/clones.hpp"
+#include "skytrack/core/simd.hpp"
 #include "skytrack/vision/fft.hpp"
 
 namespace skytrack::vision {
@@ -104,7 +104,7 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
     } else {
       sampler_.sample(*base, base_centre, cv::Size2d(rw, rh), model_px_, patch_);
     }
-    (void)fhog_.compute(patch_, hog_);  // model_px_ holds at least one cell: cannot fail
+    check_ok(fhog_.compute(patch_, hog_), "scale filter: fHOG of a model patch, which holds at least one cell");
     if (n == 0) {
       d = int(hog_.total());
       features_.create(S, d, CV_32F);
@@ -118,9 +118,9 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
   dft_.forward(features_, spectra_);
 }
 
-// The DFT along the scale axis of every feature (column); see scale_filter.hpp. The same bits in the
-// AVX2 and SSE2 versions (no FMA: see fhog.cpp).
-SKYTRACK_CLONES_AVX2 void ScaleDft::forward(const cv::Mat& x, cv::Mat& spectra) {
+// The DFT along the scale axis of every feature (column); see scale_filter.hpp. AVX2 and portable
+// versions below, picked by simd::active(); the same bits (no FMA: see fhog.cpp).
+[[gnu::always_inline]] inline void ScaleDft::forward_body(const cv::Mat& x, cv::Mat& spectra) {
   const int S = x.rows, d = x.cols;
   SKYTRACK_CHECK(S == size() && x.type() == CV_32F, "ScaleDft::forward: an n x d CV_32F matrix");
   spectra.create(S, d, CV_32FC2);
@@ -146,6 +146,24 @@ SKYTRACK_CLONES_AVX2 void ScaleDft::forward(const cv::Mat& x, cv::Mat& spectra) 
       for (int i = 0; i < d; ++i) mirror[i] = cv::Vec2f(re[i], -im[i]);
     }
   }
+}
+
+void ScaleDft::forward_portable(const cv::Mat& x, cv::Mat& spectra) { forward_body(x, spectra); }
+
+#if defined(SKYTRACK_SIMD_X86)
+__attribute__((target("avx2"))) void ScaleDft::forward_avx2(const cv::Mat& x, cv::Mat& spectra) {
+  forward_body(x, spectra);
+}
+#endif
+
+void ScaleDft::forward(const cv::Mat& x, cv::Mat& spectra) {
+#if defined(SKYTRACK_SIMD_X86)
+  if (simd::active() >= simd::Isa::kAvx2) {
+    forward_avx2(x, spectra);
+    return;
+  }
+#endif
+  forward_portable(x, spectra);
 }
 
 void ScaleFilter::learn(bool first, double rate) {

@@ -48,10 +48,15 @@ class ScaleDft {
  public:
   explicit ScaleDft(int n = 1);
   // x: n x d CV_32F; spectra: n x d CV_32FC2 (row k: frequency k of every column).
+  // With the code for simd::active(): compiled for AVX2 at kAvx2 and above, else portable (the same
+  // bits; a test compares them).
   void forward(const cv::Mat& x, cv::Mat& spectra);
   [[nodiscard]] int size() const { return int(cos_.size()); }
 
  private:
+  void forward_body(const cv::Mat& x, cv::Mat& spectra);  // inlined into each version below
+  void forward_portable(const cv::Mat& x, cv::Mat& spectra);
+  void forward_avx2(const cv::Mat& x, cv::Mat& spectra);  // x86-64 builds only
   std::vector<float> cos_, sin_;  // cos and sin of 2 pi j / n
   std::vector<float> re_, im_;    // one frequency of every column
 };
