@@ -75,4 +75,23 @@ void foreground_components(const cv::Mat& mask, std::vector<Component>& out, cv:
   }
 }
 
+void opencv_components(const cv::Mat& mask, std::vector<Component>& out, cv::Mat& labels_scratch, cv::Mat& stats_scratch,
+                       cv::Mat& centroids_scratch) {
+  CV_Assert(mask.type() == CV_8UC1);
+  out.clear();
+  const int n = cv::connectedComponentsWithStats(mask, labels_scratch, stats_scratch, centroids_scratch, 8, CV_32S);
+  for (int i = 1; i < n; ++i) {
+    const int* s = stats_scratch.ptr<int>(i);
+    const double* m = centroids_scratch.ptr<double>(i);
+    Component c;
+    c.left = s[cv::CC_STAT_LEFT];
+    c.top = s[cv::CC_STAT_TOP];
+    c.width = s[cv::CC_STAT_WIDTH];
+    c.height = s[cv::CC_STAT_HEIGHT];
+    c.area = s[cv::CC_STAT_AREA];
+    c.centroid = cv::Point2d(m[0], m[1]);
+    out.push_back(c);
+  }
+}
+
 }  // namespace skytrack::detection::detail

@@ -30,4 +30,9 @@ struct Component {
 void foreground_components(const cv::Mat& mask, std::vector<Component>& out, cv::Mat& labels_scratch,
                            cv::Mat& stats_scratch, cv::Mat& centroids_scratch);
 
+// The library path: cv::connectedComponentsWithStats on the whole mask, labels 1..n-1 (the motion
+// detector's use_opencv_components).
+void opencv_components(const cv::Mat& mask, std::vector<Component>& out, cv::Mat& labels_scratch, cv::Mat& stats_scratch,
+                       cv::Mat& centroids_scratch);
+
 }  // namespace skytrack::detection::detail

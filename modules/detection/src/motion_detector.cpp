@@ -127,8 +127,12 @@ void MotionDetector::fit_motion(const cv::Mat& prev, const cv::Mat& cur, double 
   H_work = cv::Matx33d::eye();
 
   pts_prev_.clear();
-  detail::good_features(prev, params_.max_features, params_.feature_quality, params_.feature_min_distance_px * px, pts_prev_,
-                        {&eig_, &corner_candidates_, &corner_grid_});
+  if (params_.use_opencv_corners) {
+    cv::goodFeaturesToTrack(prev, pts_prev_, params_.max_features, params_.feature_quality, params_.feature_min_distance_px * px);
+  } else {
+    detail::good_features(prev, params_.max_features, params_.feature_quality, params_.feature_min_distance_px * px, pts_prev_,
+                          {&eig_, &corner_candidates_, &corner_grid_});
+  }
   if (pts_prev_.size() < 3) return;  // blank scene: plain frame difference
 
   const cv::Size win(params_.lk_window_px, params_.lk_window_px);
@@ -304,7 +308,11 @@ Result<MotionDetection> MotionDetector::detect(const cv::Mat& frame) {
 
   // Seed 000 Fig. 4(d): foreground blobs.
   std::vector<detail::Component> components;
-  detail::foreground_components(fg_, components, labels_, stats_, centroids_);
+  if (params_.use_opencv_components) {
+    detail::opencv_components(fg_, components, labels_, stats_, centroids_);
+  } else {
+    detail::foreground_components(fg_, components, labels_, stats_, centroids_);
+  }
   const double inv = 1.0 / scale_;
   const double max_area = params_.max_blob_area_fraction * double(frame.cols) * frame.rows;
   for (const detail::Component& c : components) {

@@ -15,10 +15,16 @@ namespace {
 void expect_same_as_opencv(const cv::Mat& mask, const std::string& what) {
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  std::vector<Component> got;
+  std::vector<Component> got, library;
   cv::Mat l2, s2, c2;
   foreground_components(mask, got, l2, s2, c2);
+  opencv_components(mask, library, l2, s2, c2);  // the library path (use_opencv_components)
   ASSERT_EQ(int(got.size()), n - 1) << what;
+  ASSERT_EQ(library.size(), got.size()) << what;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(library[i].area, got[i].area);
+    EXPECT_EQ(library[i].centroid, got[i].centroid);
+  }
   for (int i = 1; i < n; ++i) {
     const Component& c = got[std::size_t(i - 1)];
     SCOPED_TRACE(what + ", component " + std::to_string(i));

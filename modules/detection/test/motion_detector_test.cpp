@@ -170,6 +170,37 @@ TEST_P(ConsecutiveDetections, GiveWhatAFreshDetectorGives) {
 
 INSTANTIATE_TEST_SUITE_P(MotionDetector, ConsecutiveDetections, ::testing::Values(0, 1));
 
+class LibraryPaths : public ::testing::TestWithParam<std::tuple<bool, bool, int>> {};
+
+TEST_P(LibraryPaths, GiveWhatOurPathsGive) {
+  // use_opencv_corners / use_opencv_components: OpenCV's functions instead of ours, the same detection.
+  Scene scene;
+  MotionDetectorParams ours, library;
+  ours.motion_octaves = library.motion_octaves = std::get<2>(GetParam());
+  library.use_opencv_corners = std::get<0>(GetParam());
+  library.use_opencv_components = std::get<1>(GetParam());
+  const cv::Mat f0 = scene.frame(0, 0, 0, {420, 120}, 3), f1 = scene.frame(2.0, -5.0, 3.0, {410, 128}, 3);
+  MotionDetector a(ours), b(library);
+  ASSERT_TRUE(a.remember(f0).ok() && b.remember(f0).ok());
+  auto want = a.detect(f1), got = b.detect(f1);
+  ASSERT_TRUE(want.ok() && got.ok());
+  EXPECT_EQ(got->model, want->model);
+  EXPECT_EQ(got->inliers, want->inliers);
+  EXPECT_EQ(got->tracked_features, want->tracked_features);
+  EXPECT_EQ(cv::norm(cv::Mat(got->H_cur_prev), cv::Mat(want->H_cur_prev), cv::NORM_INF), 0.0);
+  ASSERT_EQ(got->blobs.size(), want->blobs.size());
+  ASSERT_FALSE(want->blobs.empty());
+  for (std::size_t i = 0; i < want->blobs.size(); ++i) {
+    EXPECT_EQ(got->blobs[i].centroid_px, want->blobs[i].centroid_px);
+    EXPECT_EQ(got->blobs[i].box_px, want->blobs[i].box_px);
+    EXPECT_EQ(got->blobs[i].area_px, want->blobs[i].area_px);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(MotionDetector, LibraryPaths,
+                         ::testing::Values(std::tuple{true, false, 0}, std::tuple{false, true, 0}, std::tuple{true, true, 0},
+                                           std::tuple{true, true, 1}));
+
 TEST(MotionDetector, RememberKeepsItsOwnCopyOfTheFrame) {
   // remember() converts lazily; a caller that reuses its frame buffer must not change what it remembered.
   Scene scene;
@@ -264,6 +295,10 @@ TEST(MotionDetector, ParamsLoadAndValidate) {
   EXPECT_EQ(p->diff_threshold, 30.0);
   EXPECT_EQ(p->max_working_width_px, 320);
   EXPECT_FALSE(load_params<MotionDetectorParams>(YAML::Load("{diff_threshold: 0}"), "test").ok());
+  auto lib = load_params<MotionDetectorParams>(YAML::Load("{use_opencv_corners: true, use_opencv_components: true}"), "test");
+  ASSERT_TRUE(lib.ok()) << lib.error().message;
+  EXPECT_TRUE(lib->use_opencv_corners && lib->use_opencv_components);
+  EXPECT_FALSE(MotionDetectorParams{}.use_opencv_corners || MotionDetectorParams{}.use_opencv_components);
   EXPECT_FALSE(load_params<MotionDetectorParams>(YAML::Load("{no_such_key: 1}"), "test").ok());
   EXPECT_TRUE(MotionDetector::validate({}).ok());
   MotionDetectorParams bad;

@@ -65,6 +65,9 @@ struct MotionDetectorParams {
   double min_blob_area_px = 6.0;           // smaller blobs are noise, full-resolution pixels
   double max_blob_area_fraction = 0.25;    // larger blobs (failed registration) are dropped, fraction of the image
   int max_blobs = 32;                      // at most this many blobs, largest first
+  // The library paths for our two re-implementations (same output, tested; docs/BENCHMARKS.md, issue 12):
+  bool use_opencv_corners = false;         // cv::goodFeaturesToTrack instead of detail::good_features
+  bool use_opencv_components = false;      // cv::connectedComponentsWithStats instead of detail::foreground_components
 
   template <class V>
   void visit(V& v) {
@@ -89,6 +92,8 @@ struct MotionDetectorParams {
     v.field("min_blob_area_px", min_blob_area_px, 0.0, 1e8);
     v.field("max_blob_area_fraction", max_blob_area_fraction, 0.0, 1.0);
     v.field("max_blobs", max_blobs, 1, 10000);
+    v.field("use_opencv_corners", use_opencv_corners);
+    v.field("use_opencv_components", use_opencv_components);
   }
 };
 
