@@ -40,23 +40,33 @@ void run_dft(const cv::Mat& src, cv::Mat& dst, bool inverse, bool rows_only, boo
   plan->apply(src.data, src.step, dst.data, dst.step);
 }
 
+// cv::dft into dst, which create() has sized (a view into a larger matrix stays one).
+void cv_dft(const cv::Mat& src, cv::Mat& dst, int flags, bool rows_only) {
+  cv::Mat out = dst;
+  cv::dft(src, out, flags | (rows_only ? cv::DFT_ROWS : 0));
+  SKYTRACK_CHECK(out.data == dst.data, "fft: cv::dft reallocated its output");
+}
+
 }  // namespace
 
-void forward(const cv::Mat& real, cv::Mat& spectrum, bool rows_only) {
+void forward(const cv::Mat& real, cv::Mat& spectrum, bool rows_only, Plans plans) {
   SKYTRACK_CHECK(real.type() == CV_32F, "fft::forward expects CV_32F");
   spectrum.create(real.size(), CV_32FC2);
+  if (plans == Plans::kCvDft) return cv_dft(real, spectrum, cv::DFT_COMPLEX_OUTPUT, rows_only);
   run_dft(real, spectrum, false, rows_only, false);
 }
 
-void inverse_real(const cv::Mat& spectrum, cv::Mat& real, bool rows_only) {
+void inverse_real(const cv::Mat& spectrum, cv::Mat& real, bool rows_only, Plans plans) {
   SKYTRACK_CHECK(spectrum.type() == CV_32FC2, "fft::inverse_real expects CV_32FC2");
   real.create(spectrum.size(), CV_32F);
+  if (plans == Plans::kCvDft) return cv_dft(spectrum, real, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT, rows_only);
   run_dft(spectrum, real, true, rows_only, true);
 }
 
-void inverse(const cv::Mat& spectrum, cv::Mat& complex_out, bool rows_only) {
+void inverse(const cv::Mat& spectrum, cv::Mat& complex_out, bool rows_only, Plans plans) {
   SKYTRACK_CHECK(spectrum.type() == CV_32FC2, "fft::inverse expects CV_32FC2");
   complex_out.create(spectrum.size(), CV_32FC2);
+  if (plans == Plans::kCvDft) return cv_dft(spectrum, complex_out, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT, rows_only);
   run_dft(spectrum, complex_out, true, rows_only, true);
 }
 

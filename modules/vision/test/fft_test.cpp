@@ -63,6 +63,15 @@ TEST(Fft, KeptPlansGiveCvDftsBytes) {
         fft::inverse(z, complex_back, rows);
         cv::dft(z, expect_complex, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT | (rows ? cv::DFT_ROWS : 0));
         EXPECT_EQ(cv::norm(complex_back, expect_complex, cv::NORM_INF), 0.0) << size << rows;
+        // The library path (use_dft_plan_cache: false) gives the same, written into the view.
+        cv::Mat tall2(3 * size.height, size.width, CV_32FC2, cv::Scalar::all(0));
+        cv::Mat X2 = tall2.rowRange(size.height, 2 * size.height), back2, complex_back2;
+        fft::forward(x, X2, rows, fft::Plans::kCvDft);
+        EXPECT_EQ(cv::norm(tall2, tall, cv::NORM_INF), 0.0) << size << rows;
+        fft::inverse_real(X2, back2, rows, fft::Plans::kCvDft);
+        EXPECT_EQ(cv::norm(back2, expect_back, cv::NORM_INF), 0.0) << size << rows;
+        fft::inverse(z, complex_back2, rows, fft::Plans::kCvDft);
+        EXPECT_EQ(cv::norm(complex_back2, expect_complex, cv::NORM_INF), 0.0) << size << rows;
         ++compared;
       }
   EXPECT_EQ(compared, 20);
