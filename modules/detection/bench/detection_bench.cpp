@@ -4,8 +4,9 @@
 // scenario's lost frames (a few small blobs, a few hundred pixels), labelled by
 // detail::foreground_components (0) or by cv::connectedComponentsWithStats on the whole mask (1,
 // the peer). BM_GoodFeatures/{0,1}: kcf-onboard's 200 corners on a 640x360 texture by
-// detail::good_features (0) or cv::goodFeaturesToTrack (1, the peer; the same corners). BM_Detect: one
-// detect() on a pair of 640x360 textured frames with a moving square.
+// detail::good_features (0) or cv::goodFeaturesToTrack (1, the peer; the same corners). BM_Detect/{0..3}:
+// one detect() on a pair of 640x360 textured frames with a moving square, with ours (0), OpenCV's
+// corners (1, use_opencv_corners), OpenCV's components (2, use_opencv_components) or both (3).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -93,6 +94,8 @@ void BM_Detect(benchmark::State& state) {
   skytrack::detection::MotionDetectorParams p;
   p.max_features = 200;  // kcf-onboard's
   p.lk_window_px = 15;
+  p.use_opencv_corners = (state.range(0) & 1) != 0;
+  p.use_opencv_components = (state.range(0) & 2) != 0;
   std::size_t blobs = 0;
   for (auto _ : state) {
     skytrack::detection::MotionDetector det(p);
@@ -106,7 +109,7 @@ void BM_Detect(benchmark::State& state) {
   }
   state.counters["blobs"] = double(blobs);
 }
-BENCHMARK(BM_Detect)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Detect)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
