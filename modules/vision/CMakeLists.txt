@@ -61,7 +61,3 @@ skytrack_add_test(NAME kcf_test
     test/redetector_test.cpp
     test/kcf_tracker_test.cpp
   DEPS skytrack::vision opencv_imgproc opencv_imgcodecs)
-
-skytrack_add_benchmark(NAME fft_bench
-  SOURCES bench/fft_bench.cpp
-  DEPS skytrack::vision)

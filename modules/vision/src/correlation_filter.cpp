@@ -48,7 +48,7 @@ void CorrelationFilter::init(const cv::Mat& frame, cv::Point2d centre_px, cv::Si
       const double dr = wrapped(r, cells_.height), dc = wrapped(c, cells_.width);
       y.at<float>(r, c) = float(std::exp(-0.5 * (dr * dr + dc * dc) / (sigma * sigma)));
     }
-  fft::forward(y, yf_, false, plans());
+  fft::forward(y, yf_);
   cv::createHanningWindow(hann_, cells_, CV_32F);
   if (params_.window_sigma_factor > 0.0) {
     // Narrow the cosine window towards the target: a Gaussian of the target's size (in cells) times
@@ -89,7 +89,7 @@ void CorrelationFilter::extract(const cv::Mat& frame, cv::Point2d centre, double
       for (int x = 0; x < cells_.width; ++x) o[x] = a[x] * w[x];
     }
     cv::Mat dst = spectra.rowRange(c * cells_.height, (c + 1) * cells_.height);
-    fft::forward(windowed_, dst, false, plans());
+    fft::forward(windowed_, dst);
   }
 }
 
@@ -169,7 +169,7 @@ void CorrelationFilter::kernel_correlation(const cv::Mat& xf, const cv::Mat& yf,
   xyf_.setTo(cv::Scalar::all(0));
   for (int c = 0; c < C; ++c)
     fft::mul_conj_accumulate(xf.rowRange(c * cells_.height, (c + 1) * cells_.height), yf.rowRange(c * cells_.height, (c + 1) * cells_.height), xyf_);
-  fft::inverse_real(xyf_, xy_, false, plans());
+  fft::inverse_real(xyf_, xy_);
   k_.create(cells_, CV_32F);
   const double inv = 1.0 / (params_.kernel_sigma * params_.kernel_sigma * N * C);
   for (int r = 0; r < cells_.height; ++r) {
@@ -177,7 +177,7 @@ void CorrelationFilter::kernel_correlation(const cv::Mat& xf, const cv::Mat& yf,
     float* pk = k_.ptr<float>(r);
     for (int c = 0; c < cells_.width; ++c) pk[c] = float(std::exp(-std::max(0.0, xx + yy - 2.0 * pxy[c]) * inv));
   }
-  fft::forward(k_, kf, false, plans());
+  fft::forward(k_, kf);
 }
 
 void CorrelationFilter::train(const cv::Mat& frame, cv::Point2d centre, double scale, double rate) {
@@ -210,7 +210,7 @@ CorrelationDetection CorrelationFilter::detect(const cv::Mat& frame, cv::Point2d
   extract(frame, centre, scale, zf_);
   kernel_correlation(zf_, model_xf_, kf_);
   fft::mul(model_alphaf_, kf_, product_);  // eq. 22: f^(z) = k^xz . alpha^
-  fft::inverse_real(product_, response_, false, plans());
+  fft::inverse_real(product_, response_);
 
   CorrelationDetection d;
   d.window_centre_px = centre;

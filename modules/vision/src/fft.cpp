@@ -1,7 +1,6 @@
 #include "skytrack/vision/fft.hpp"
 
 #include <complex>
-#include <opencv2/core/hal/hal.hpp>
 #include <utility>
 #include <vector>
 
@@ -11,37 +10,9 @@ namespace skytrack::vision::fft {
 
 namespace {
 
-// cv::dft builds a fresh hal::DFT2D plan on every call (twiddles, buffers): about 15 % of a 24 x 24
-// transform. The tracker transforms the same few sizes thousands of times, so the plans are kept, per
-// thread, and applied exactly as cv::dft applies them (its flags from the same conditions), which gives
-// cv::dft's bytes (a test compares them).
-struct PlanKey {
-  int cols, rows, src_cn, dst_cn, flags;
-  bool operator==(const PlanKey&) const = default;
-};
-
-void run_dft(const cv::Mat& src, cv::Mat& dst, bool inverse, bool rows_only, bool scale) {
-  int f = 0;
-  if (src.isContinuous() && dst.isContinuous()) f |= CV_HAL_DFT_IS_CONTINUOUS;
-  if (inverse) f |= CV_HAL_DFT_INVERSE;
-  if (rows_only) f |= CV_HAL_DFT_ROWS;
-  if (scale) f |= CV_HAL_DFT_SCALE;
-  if (src.data == dst.data) f |= CV_HAL_DFT_IS_INPLACE;
-  const PlanKey key{src.cols, src.rows, src.channels(), dst.channels(), f};
-  thread_local std::vector<std::pair<PlanKey, cv::Ptr<cv::hal::DFT2D>>> plans;
-  cv::hal::DFT2D* plan = nullptr;
-  for (auto& [k, p] : plans)
-    if (k == key) plan = p.get();
-  if (plan == nullptr) {
-    if (plans.size() >= 32) plans.erase(plans.begin());  // sizes change with the target: keep the recent ones
-    plans.emplace_back(key, cv::hal::DFT2D::create(src.cols, src.rows, CV_32F, src.channels(), dst.channels(), f, 0));
-    plan = plans.back().second.get();
-  }
-  plan->apply(src.data, src.step, dst.data, dst.step);
-}
-
-// cv::dft into dst, which create() has sized (a view into a larger matrix stays one).
-void cv_dft(const cv::Mat& src, cv::Mat& dst, int flags, bool rows_only) {
+// cv::dft into dst, which create() has sized: a view into a larger matrix (a channel's rows of the
+// stacked spectra) stays one.
+void run_dft(const cv::Mat& src, cv::Mat& dst, int flags, bool rows_only) {
   cv::Mat out = dst;
   cv::dft(src, out, flags | (rows_only ? cv::DFT_ROWS : 0));
   SKYTRACK_CHECK(out.data == dst.data, "fft: cv::dft reallocated its output");
@@ -49,25 +20,22 @@ void cv_dft(const cv::Mat& src, cv::Mat& dst, int flags, bool rows_only) {
 
 }  // namespace
 
-void forward(const cv::Mat& real, cv::Mat& spectrum, bool rows_only, Plans plans) {
+void forward(const cv::Mat& real, cv::Mat& spectrum, bool rows_only) {
   SKYTRACK_CHECK(real.type() == CV_32F, "fft::forward expects CV_32F");
   spectrum.create(real.size(), CV_32FC2);
-  if (plans == Plans::kCvDft) return cv_dft(real, spectrum, cv::DFT_COMPLEX_OUTPUT, rows_only);
-  run_dft(real, spectrum, false, rows_only, false);
+  run_dft(real, spectrum, cv::DFT_COMPLEX_OUTPUT, rows_only);
 }
 
-void inverse_real(const cv::Mat& spectrum, cv::Mat& real, bool rows_only, Plans plans) {
+void inverse_real(const cv::Mat& spectrum, cv::Mat& real, bool rows_only) {
   SKYTRACK_CHECK(spectrum.type() == CV_32FC2, "fft::inverse_real expects CV_32FC2");
   real.create(spectrum.size(), CV_32F);
-  if (plans == Plans::kCvDft) return cv_dft(spectrum, real, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT, rows_only);
-  run_dft(spectrum, real, true, rows_only, true);
+  run_dft(spectrum, real, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_REAL_OUTPUT, rows_only);
 }
 
-void inverse(const cv::Mat& spectrum, cv::Mat& complex_out, bool rows_only, Plans plans) {
+void inverse(const cv::Mat& spectrum, cv::Mat& complex_out, bool rows_only) {
   SKYTRACK_CHECK(spectrum.type() == CV_32FC2, "fft::inverse expects CV_32FC2");
   complex_out.create(spectrum.size(), CV_32FC2);
-  if (plans == Plans::kCvDft) return cv_dft(spectrum, complex_out, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT, rows_only);
-  run_dft(spectrum, complex_out, true, rows_only, true);
+  run_dft(spectrum, complex_out, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT, rows_only);
 }
 
 void mul(const cv::Mat& a, const cv::Mat& b, cv::Mat& out) {

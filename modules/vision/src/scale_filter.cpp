@@ -30,7 +30,7 @@ ScaleFilter::ScaleFilter(ScaleFilterParams params, bool grey_hog) : params_(para
     window_[std::size_t(n)] = float(0.5 * (1.0 - std::cos(2.0 * M_PI * (n + 1) / (S + 1))));
     ys.at<float>(0, n) = float(std::exp(-0.5 * (n - c) * (n - c) / (sigma * sigma)));
   }
-  fft::forward(ys, yf_, true, params_.use_dft_plan_cache ? fft::Plans::kKeptPlans : fft::Plans::kCvDft);
+  fft::forward(ys, yf_, true);
   dft_ = ScaleDft(S);
 }
 
@@ -205,7 +205,7 @@ double ScaleFilter::estimate(const cv::Mat& image, cv::Point2d centre, cv::Size2
     acc[n] = cv::Vec2f(re, im);
   }
   fft::divide(row_sum_, den_, params_.lambda, quotient_);
-  fft::inverse_real(quotient_, response_, true, params_.use_dft_plan_cache ? fft::Plans::kKeptPlans : fft::Plans::kCvDft);
+  fft::inverse_real(quotient_, response_, true);
   const float* r = response_.ptr<float>();
   const int best = int(std::max_element(r, r + S) - r);
   double offset = 0.0;

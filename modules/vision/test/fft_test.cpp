@@ -42,9 +42,9 @@ cd naive_dft(const cv::Mat& x, int k, int l) {
   return sum;
 }
 
-// The kept plans give cv::dft's bytes: every transform the tracker uses, sizes of both parities, whole
-// matrices and row ranges of a taller one, each size twice (the second time from the kept plan).
-TEST(Fft, KeptPlansGiveCvDftsBytes) {
+// fft:: gives cv::dft's bytes, written into the caller's view: every transform the tracker uses, sizes
+// of both parities, whole matrices and row ranges of a taller one, each size twice.
+TEST(Fft, GivesCvDftsBytesIntoViews) {
   int compared = 0;
   for (int pass = 0; pass < 2; ++pass)
     for (const cv::Size size : {cv::Size(24, 24), cv::Size(17, 1), cv::Size(15, 40), cv::Size(32, 18), cv::Size(1, 9)})
@@ -63,15 +63,6 @@ TEST(Fft, KeptPlansGiveCvDftsBytes) {
         fft::inverse(z, complex_back, rows);
         cv::dft(z, expect_complex, cv::DFT_INVERSE | cv::DFT_SCALE | cv::DFT_COMPLEX_OUTPUT | (rows ? cv::DFT_ROWS : 0));
         EXPECT_EQ(cv::norm(complex_back, expect_complex, cv::NORM_INF), 0.0) << size << rows;
-        // The library path (use_dft_plan_cache: false) gives the same, written into the view.
-        cv::Mat tall2(3 * size.height, size.width, CV_32FC2, cv::Scalar::all(0));
-        cv::Mat X2 = tall2.rowRange(size.height, 2 * size.height), back2, complex_back2;
-        fft::forward(x, X2, rows, fft::Plans::kCvDft);
-        EXPECT_EQ(cv::norm(tall2, tall, cv::NORM_INF), 0.0) << size << rows;
-        fft::inverse_real(X2, back2, rows, fft::Plans::kCvDft);
-        EXPECT_EQ(cv::norm(back2, expect_back, cv::NORM_INF), 0.0) << size << rows;
-        fft::inverse(z, complex_back2, rows, fft::Plans::kCvDft);
-        EXPECT_EQ(cv::norm(complex_back2, expect_complex, cv::NORM_INF), 0.0) << size << rows;
         ++compared;
       }
   EXPECT_EQ(compared, 20);

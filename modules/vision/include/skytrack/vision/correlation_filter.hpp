@@ -8,13 +8,12 @@
 // It knows one window around one position at a time; where to look and whether to believe the answer
 // is the tracker's (kcf_tracker.hpp).
 //
-// Reads the translation-filter fields of KcfParams (padding ... use_dft_plan_cache, psr_exclusion_cells).
+// Reads the translation-filter fields of KcfParams (padding ... min_template_cells, psr_exclusion_cells).
 
 #include <opencv2/core.hpp>
 
 #include <vector>
 
-#include "skytrack/vision/fft.hpp"
 #include "skytrack/vision/fhog.hpp"
 #include "skytrack/vision/kcf_params.hpp"
 #include "skytrack/vision/patch.hpp"
@@ -60,7 +59,6 @@ class CorrelationFilter {
   void extract(const cv::Mat& frame, cv::Point2d centre, double scale, cv::Mat& spectra);
   void colour_features(const cv::Mat& patch);
   void kernel_correlation(const cv::Mat& xf, const cv::Mat& yf, cv::Mat& kf);
-  [[nodiscard]] fft::Plans plans() const { return params_.use_dft_plan_cache ? fft::Plans::kKeptPlans : fft::Plans::kCvDft; }
   void train_on_sample(double rate);  // learns from the spectra in xf_
 
   KcfParams params_;

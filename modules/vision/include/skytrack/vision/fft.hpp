@@ -9,17 +9,12 @@
 
 namespace skytrack::vision::fft {
 
-// How the three transforms below run: kKeptPlans applies cv::hal::DFT2D plans kept per thread (ours,
-// cv::dft's bytes: a test compares them); kCvDft calls cv::dft, which builds its plan on every call
-// (the library path, for the benchmarks of docs/BENCHMARKS.md, issue 12).
-enum class Plans { kKeptPlans, kCvDft };
-
 // Spectrum of a real CV_32F matrix (2-D, or 1-D along each row with rows_only).
-void forward(const cv::Mat& real, cv::Mat& spectrum, bool rows_only = false, Plans plans = Plans::kKeptPlans);
+void forward(const cv::Mat& real, cv::Mat& spectrum, bool rows_only = false);
 // Real part of the inverse transform, scaled by 1/N (N = elements, or row length with rows_only).
-void inverse_real(const cv::Mat& spectrum, cv::Mat& real, bool rows_only = false, Plans plans = Plans::kKeptPlans);
+void inverse_real(const cv::Mat& spectrum, cv::Mat& real, bool rows_only = false);
 // Complex inverse transform, scaled by 1/N.
-void inverse(const cv::Mat& spectrum, cv::Mat& complex_out, bool rows_only = false, Plans plans = Plans::kKeptPlans);
+void inverse(const cv::Mat& spectrum, cv::Mat& complex_out, bool rows_only = false);
 
 // out = a .* b
 void mul(const cv::Mat& a, const cv::Mat& b, cv::Mat& out);

@@ -32,7 +32,6 @@ struct KcfParams {
   double window_sigma_factor = 0.5;  // > 0: cosine window times a Gaussian of this x target size; 0: cosine only; tuned
   int template_size_px = 96;         // sqrt of the window's area once resampled, template pixels; skytrack
   int min_template_cells = 6;        // each template side spans at least this many cells; skytrack
-  bool use_dft_plan_cache = true;    // false: cv::dft per call instead of the kept plans (fft.hpp; the scale filter has its own); issue 12
 
   // Translation search while tracking.
   bool velocity_prediction = true;   // also search where the target's smoothed image velocity puts it; skytrack
@@ -131,7 +130,6 @@ struct KcfParams {
     v.field("window_sigma_factor", window_sigma_factor, 0.0, 100.0);
     v.field("template_size_px", template_size_px, 16, 1024);
     v.field("min_template_cells", min_template_cells, 3, 256);
-    v.field("use_dft_plan_cache", use_dft_plan_cache);
     v.field("velocity_prediction", velocity_prediction);
     v.field("velocity_smoothing", velocity_smoothing, 0.0, 1.0);
     v.field("local_search", local_search);

@@ -27,7 +27,6 @@ struct ScaleFilterParams {
   double learning_rate = 0.025;      // model interpolation rate per frame; DSST
   int model_area_px = 512;           // patches resampled to this area (aspect kept); DSST's scale_model_max_area
   int cell_size_px = 4;              // fHOG cell of the scale samples; DSST
-  bool use_dft_plan_cache = true;    // false: cv::dft per call instead of the kept plans (fft.hpp; docs/BENCHMARKS.md, issue 12)
 
   template <class V>
   void visit(V& v) {
@@ -38,7 +37,6 @@ struct ScaleFilterParams {
     v.field("learning_rate", learning_rate, 0.0, 1.0);
     v.field("model_area_px", model_area_px, 64, 16384);
     v.field("cell_size_px", cell_size_px, 1, 16);
-    v.field("use_dft_plan_cache", use_dft_plan_cache);
   }
 };
 
