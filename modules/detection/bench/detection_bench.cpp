@@ -3,10 +3,8 @@
 // BM_ForegroundComponents/{0,1}: a 640x360 foreground mask like the detector's on the default
 // scenario's lost frames (a few small blobs, a few hundred pixels), labelled by
 // detail::foreground_components (0) or by cv::connectedComponentsWithStats on the whole mask (1,
-// the peer). BM_GoodFeatures/{0,1}: kcf-onboard's 200 corners on a 640x360 texture by
-// detail::good_features (0) or cv::goodFeaturesToTrack (1, the peer; the same corners). BM_Detect/{0..3}:
-// one detect() on a pair of 640x360 textured frames with a moving square, with ours (0), OpenCV's
-// corners (1, use_opencv_corners), OpenCV's components (2, use_opencv_components) or both (3).
+// the peer). BM_Detect/{0,1}: one detect() on a pair of 640x360 textured frames with a moving square,
+// with our components (0) or OpenCV's (1, use_opencv_components).
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
@@ -15,7 +13,6 @@
 #include <vector>
 
 #include "../src/components.hpp"
-#include "../src/corners.hpp"
 #include "skytrack/core/random.hpp"
 #include "skytrack/detection/motion_detector.hpp"
 
@@ -63,26 +60,6 @@ cv::Mat ground_texture(double blur_px) {
   return ground;
 }
 
-void BM_GoodFeatures(benchmark::State& state) {
-  cv::setNumThreads(1);
-  const cv::Mat grey = ground_texture(2.0)(cv::Rect(10, 10, 640, 360)).clone();
-  std::vector<cv::Point2f> corners;
-  cv::Mat eig;
-  std::vector<std::pair<float, int32_t>> cand;
-  std::vector<std::vector<cv::Point2f>> grid;
-  for (auto _ : state) {
-    if (state.range(0) == 0) {
-      skytrack::detection::detail::good_features(grey, 200, 0.005, 7.0, corners, {&eig, &cand, &grid});
-    } else {
-      cv::goodFeaturesToTrack(grey, corners, 200, 0.005, 7.0);
-    }
-    benchmark::DoNotOptimize(corners.data());
-  }
-  state.counters["corners"] = double(corners.size());
-  state.SetLabel(state.range(0) == 0 ? "skytrack partial sort" : "OpenCV goodFeaturesToTrack (peer)");
-}
-BENCHMARK(BM_GoodFeatures)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
-
 void BM_Detect(benchmark::State& state) {
   cv::setNumThreads(1);
   const cv::Mat ground = ground_texture(2.0);
@@ -94,8 +71,7 @@ void BM_Detect(benchmark::State& state) {
   skytrack::detection::MotionDetectorParams p;
   p.max_features = 200;  // kcf-onboard's
   p.lk_window_px = 15;
-  p.use_opencv_corners = (state.range(0) & 1) != 0;
-  p.use_opencv_components = (state.range(0) & 2) != 0;
+  p.use_opencv_components = state.range(0) != 0;
   std::size_t blobs = 0;
   for (auto _ : state) {
     skytrack::detection::MotionDetector det(p);
@@ -109,7 +85,7 @@ void BM_Detect(benchmark::State& state) {
   }
   state.counters["blobs"] = double(blobs);
 }
-BENCHMARK(BM_Detect)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Detect)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,7 +1,6 @@
 #include "skytrack/detection/motion_detector.hpp"
 
 #include "components.hpp"
-#include "corners.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -127,12 +126,7 @@ void MotionDetector::fit_motion(const cv::Mat& prev, const cv::Mat& cur, double 
   H_work = cv::Matx33d::eye();
 
   pts_prev_.clear();
-  if (params_.use_opencv_corners) {
-    cv::goodFeaturesToTrack(prev, pts_prev_, params_.max_features, params_.feature_quality, params_.feature_min_distance_px * px);
-  } else {
-    detail::good_features(prev, params_.max_features, params_.feature_quality, params_.feature_min_distance_px * px, pts_prev_,
-                          {&eig_, &corner_candidates_, &corner_grid_});
-  }
+  cv::goodFeaturesToTrack(prev, pts_prev_, params_.max_features, params_.feature_quality, params_.feature_min_distance_px * px);
   if (pts_prev_.size() < 3) return;  // blank scene: plain frame difference
 
   const cv::Size win(params_.lk_window_px, params_.lk_window_px);

@@ -170,15 +170,14 @@ TEST_P(ConsecutiveDetections, GiveWhatAFreshDetectorGives) {
 
 INSTANTIATE_TEST_SUITE_P(MotionDetector, ConsecutiveDetections, ::testing::Values(0, 1));
 
-class LibraryPaths : public ::testing::TestWithParam<std::tuple<bool, bool, int>> {};
+class LibraryPath : public ::testing::TestWithParam<int> {};
 
-TEST_P(LibraryPaths, GiveWhatOurPathsGive) {
-  // use_opencv_corners / use_opencv_components: OpenCV's functions instead of ours, the same detection.
+TEST_P(LibraryPath, GivesWhatOurPathGives) {
+  // use_opencv_components: OpenCV's function instead of ours, the same detection.
   Scene scene;
   MotionDetectorParams ours, library;
-  ours.motion_octaves = library.motion_octaves = std::get<2>(GetParam());
-  library.use_opencv_corners = std::get<0>(GetParam());
-  library.use_opencv_components = std::get<1>(GetParam());
+  ours.motion_octaves = library.motion_octaves = GetParam();
+  library.use_opencv_components = true;
   const cv::Mat f0 = scene.frame(0, 0, 0, {420, 120}, 3), f1 = scene.frame(2.0, -5.0, 3.0, {410, 128}, 3);
   MotionDetector a(ours), b(library);
   ASSERT_TRUE(a.remember(f0).ok() && b.remember(f0).ok());
@@ -197,9 +196,7 @@ TEST_P(LibraryPaths, GiveWhatOurPathsGive) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(MotionDetector, LibraryPaths,
-                         ::testing::Values(std::tuple{true, false, 0}, std::tuple{false, true, 0}, std::tuple{true, true, 0},
-                                           std::tuple{true, true, 1}));
+INSTANTIATE_TEST_SUITE_P(MotionDetector, LibraryPath, ::testing::Values(0, 1));
 
 TEST(MotionDetector, RememberKeepsItsOwnCopyOfTheFrame) {
   // remember() converts lazily; a caller that reuses its frame buffer must not change what it remembered.
@@ -295,10 +292,10 @@ TEST(MotionDetector, ParamsLoadAndValidate) {
   EXPECT_EQ(p->diff_threshold, 30.0);
   EXPECT_EQ(p->max_working_width_px, 320);
   EXPECT_FALSE(load_params<MotionDetectorParams>(YAML::Load("{diff_threshold: 0}"), "test").ok());
-  auto lib = load_params<MotionDetectorParams>(YAML::Load("{use_opencv_corners: true, use_opencv_components: true}"), "test");
+  auto lib = load_params<MotionDetectorParams>(YAML::Load("{use_opencv_components: true}"), "test");
   ASSERT_TRUE(lib.ok()) << lib.error().message;
-  EXPECT_TRUE(lib->use_opencv_corners && lib->use_opencv_components);
-  EXPECT_FALSE(MotionDetectorParams{}.use_opencv_corners || MotionDetectorParams{}.use_opencv_components);
+  EXPECT_TRUE(lib->use_opencv_components);
+  EXPECT_FALSE(MotionDetectorParams{}.use_opencv_components);
   EXPECT_FALSE(load_params<MotionDetectorParams>(YAML::Load("{no_such_key: 1}"), "test").ok());
   EXPECT_TRUE(MotionDetector::validate({}).ok());
   MotionDetectorParams bad;

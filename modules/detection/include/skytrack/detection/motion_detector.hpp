@@ -65,8 +65,7 @@ struct MotionDetectorParams {
   double min_blob_area_px = 6.0;           // smaller blobs are noise, full-resolution pixels
   double max_blob_area_fraction = 0.25;    // larger blobs (failed registration) are dropped, fraction of the image
   int max_blobs = 32;                      // at most this many blobs, largest first
-  // The library paths for our two re-implementations (same output, tested; docs/BENCHMARKS.md, issue 12):
-  bool use_opencv_corners = false;         // cv::goodFeaturesToTrack instead of detail::good_features
+  // The library path for our connected components (same output, tested; docs/BENCHMARKS.md, issue 12).
   bool use_opencv_components = false;      // cv::connectedComponentsWithStats instead of detail::foreground_components
 
   template <class V>
@@ -92,7 +91,6 @@ struct MotionDetectorParams {
     v.field("min_blob_area_px", min_blob_area_px, 0.0, 1e8);
     v.field("max_blob_area_fraction", max_blob_area_fraction, 0.0, 1.0);
     v.field("max_blobs", max_blobs, 1, 10000);
-    v.field("use_opencv_corners", use_opencv_corners);
     v.field("use_opencv_components", use_opencv_components);
   }
 };
@@ -159,9 +157,6 @@ class MotionDetector {
   cv::Mat prev_small_, cur_small_;  // prev_ and cur_ halved motion_octaves times
   cv::Mat cur_, grey_, warped_, ones_, valid_, diff_, fg_, labels_, stats_, centroids_;
   std::vector<cv::Point2f> pts_prev_, pts_cur_, pts_back_;
-  cv::Mat eig_;  // the corner search's
-  std::vector<std::pair<float, int32_t>> corner_candidates_;
-  std::vector<std::vector<cv::Point2f>> corner_grid_;
   std::vector<unsigned char> status_, status_back_;
   std::vector<float> err_;
   std::vector<cv::Mat> pyr_prev_, pyr_cur_;
