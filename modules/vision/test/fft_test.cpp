@@ -42,9 +42,9 @@ cd naive_dft(const cv::Mat& x, int k, int l) {
   return sum;
 }
 
-// The kept plans give cv::dft's bytes: every transform the tracker uses, sizes of both parities, whole
-// matrices and row ranges of a taller one, each size twice (the second time from the kept plan).
-TEST(Fft, KeptPlansGiveCvDftsBytes) {
+// fft:: gives cv::dft's bytes, written into the caller's view: every transform the tracker uses, sizes
+// of both parities, whole matrices and row ranges of a taller one, each size twice.
+TEST(Fft, GivesCvDftsBytesIntoViews) {
   int compared = 0;
   for (int pass = 0; pass < 2; ++pass)
     for (const cv::Size size : {cv::Size(24, 24), cv::Size(17, 1), cv::Size(15, 40), cv::Size(32, 18), cv::Size(1, 9)})
