@@ -8,5 +8,5 @@ scripts/build.sh
 ctest --preset release
 start=$(date +%s)
 PRESET=portable scripts/build.sh
+echo "test: the portable build took $(( $(date +%s) - start )) s"
 ctest --preset portable
-echo "test: portable build and tests took $(( $(date +%s) - start )) s"
