@@ -1,9 +1,10 @@
 #pragma once
 // A recorded or live video as the runner's camera: io::FrameSource (video files, image folders, camera
-// indices, stream URLs) behind CameraSource, with the Timeline that goes with it. For a file the clock
-// jumps from frame to frame (index / fps: as fast as the pipeline runs, the same result on every run);
-// with `real_time` the Timeline follows the steady clock and frames are taken as they arrive (cameras,
-// streams), stamped t_capture = the source's time - latency_s.
+// indices, stream URLs) behind CameraSource, with the Timeline that goes with it: the clock follows the
+// frames' own times (index / fps for files and folders, the receive time for cameras and streams), jumping
+// from frame to frame or to the runner's next control step, whichever comes first. For a file that is as
+// fast as the pipeline runs and the same result on every run; a live source's read blocks until its next
+// frame. A frame is delivered latency_s after its time.
 
 #include <memory>
 #include <optional>
