@@ -32,6 +32,7 @@
 #include "skytrack/eval/ground_truth.hpp"
 #include "skytrack/eval/metrics.hpp"
 #include "skytrack/eval/track_log.hpp"
+#include "skytrack/eval/track_run.hpp"
 #include "skytrack/io/frame_source.hpp"
 #include "skytrack/io/atomic_file.hpp"
 #include "skytrack/io/video_writer.hpp"
@@ -110,12 +111,6 @@ int fail(const std::string& message, int code = kExitError) {
 
 void warn(const std::string& message) { std::cerr << "skytrack track: warning: " << message << "\n"; }
 
-std::string format_box(const cv::Rect2d& b) {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%g,%g,%g,%g", b.x, b.y, b.width, b.height);
-  return buf;
-}
-
 // "x,y,w,h" with finite numbers and a positive size.
 std::optional<cv::Rect2d> parse_roi(const std::string& text) {
   std::vector<double> v;
@@ -157,13 +152,6 @@ std::optional<fs::path> find_fixture_dir() {
   return std::nullopt;
 }
 
-// Timings for the summary (the counts are the TrackLog's).
-struct RunStats {
-  std::vector<int> corrupt_frames;
-  int updates = 0;
-  double tracker_s = 0.0;  // time inside update() (tracker-only speed: decode, drawing and output excluded)
-  double loop_s = 0.0;     // wall time from the init frame to the last row, decode and output included
-};
 
 // Prints "frame k/N, fps" to stderr about once a second: in place on a terminal, one line otherwise.
 class Progress {
@@ -322,38 +310,16 @@ int run_track(TrackOptions opt) {
   if (!track_log_r) return fail("--output: " + track_log_r.error().message);
   eval::TrackLog& track_log = *track_log_r;
 
-  // --- Skip to the start frame ---
-  std::optional<Timestamp> t_first;  // the source's first frame time: time_s counts from it
-  int next_index = 0;                // index of the next frame the source will return
-  std::optional<io::Frame> init_frame;
-  while (!init_frame) {
-    auto f = source->next();
-    const int index = next_index++;
-    if (!f) {
-      if (index == opt.start_frame)
-        return fail("frame " + std::to_string(index) + " (the frame to initialise the tracker on) cannot be decoded: " +
-                    f.error().message + "; pass another --start-frame");
-      if (logger()->should_log(spdlog::level::debug)) logger()->debug("skipping corrupt frame {} before the start frame", index);
-      continue;
-    }
-    if (!f->has_value()) {
-      if (index == 0) return fail("--input: " + source->describe() + " has no frames (empty video?)");
-      return fail("--start-frame " + std::to_string(opt.start_frame) + ": " + source->describe() + " has only " +
-                  std::to_string(index) + " frames");
-    }
-    io::Frame frame = std::move(**f);
-    if (!t_first) t_first = frame.t;
-    next_index = frame.index + 1;
-    if (frame.index >= opt.start_frame) init_frame = std::move(frame);
-  }
+  // --- The start frame and the target ---
+  auto start_r = eval::read_to_start_frame(*source, opt.start_frame);
+  if (!start_r) return fail(start_r.error().message);
+  eval::StartFrame& start = *start_r;
   const double fps = source->fps().value_or(opt.folder_fps);
-
-  // --- The target ---
   if (opt.select) {
     const std::string window = "skytrack: drag a box around the target, then press Enter or Space (c cancels)";
     cv::Rect picked;
     try {
-      picked = cv::selectROI(window, init_frame->image, true, false);
+      picked = cv::selectROI(window, start.frame.image, true, false);
       cv::destroyWindow(window);
     } catch (const cv::Exception& e) {
       return fail(std::string("--select: cannot open a window (OpenCV built without GUI support?): ") + e.what());
@@ -361,25 +327,14 @@ int run_track(TrackOptions opt) {
     if (picked.area() <= 0) return fail("--select: no RoI was selected");
     roi = cv::Rect2d(picked);
   }
-  const int init_index = init_frame->index;
-  if (auto s = vision::validate_init(init_frame->image, *roi); !s) {
-    const cv::Size size = init_frame->image.size();
-    const double inside = (*roi & cv::Rect2d(0, 0, size.width, size.height)).area();
-    if (inside < 0.5 * roi->area())
-      return fail("--roi " + format_box(*roi) + " lies outside the " + std::to_string(size.width) + "x" +
-                  std::to_string(size.height) + " image of frame " + std::to_string(init_index) +
-                  " (at least half of the box must be inside)");
-    return fail("--roi " + format_box(*roi) + " on frame " + std::to_string(init_index) + ": " + s.error().message);
-  }
-
-  RunStats stats;
-  Stopwatch loop_clock;
-  if (auto s = tracker->init(init_frame->image, init_frame->t, *roi); !s)
-    return fail("tracker " + opt.tracker + " cannot start on frame " + std::to_string(init_index) + ": " + s.error().message);
+  const int init_index = start.frame.index;
+  if (auto st = eval::validate_roi(start.frame.image, *roi, init_index); !st) return fail(st.error().message);
+  if (auto st = tracker->init(start.frame.image, start.frame.t, *roi); !st)
+    return fail("tracker " + opt.tracker + " cannot start on frame " + std::to_string(init_index) + ": " + st.error().message);
 
   std::optional<io::VideoWriter> video;
   if (!opt.no_video) {
-    auto w = io::VideoWriter::open((out_dir / "track").string(), init_frame->image.size(), fps);
+    auto w = io::VideoWriter::open((out_dir / "track").string(), start.frame.image.size(), fps);
     if (!w) return fail("--output: " + w.error().message + " (pass --no-video to skip the video)");
     video.emplace(std::move(*w));
   }
@@ -388,26 +343,24 @@ int run_track(TrackOptions opt) {
   // --- Per frame: one CSV row (flushed), one video frame, the live window ---
   std::string run_error;
   bool stopped_by_user = false;
-  cv::Mat last_image = init_frame->image;
-  double last_time_s = 0.0;
-  auto emit = [&](int index, double time_s, const vision::TrackOutput& out, const cv::Mat& image, const std::string& note) -> bool {
-    if (auto st = track_log.row(index, time_s, out); !st) {
+  auto emit = [&](const eval::TrackedRow& r) -> bool {
+    if (auto st = track_log.row(r.index, r.time_s, r.output); !st) {
       run_error = st.error().message;
       return false;
     }
     if (!video && !opt.show) return true;
     OverlayInfo info;
-    info.frame_index = index;
-    info.time_s = time_s;
+    info.frame_index = r.index;
+    info.time_s = r.time_s;
     info.tracker = opt.tracker;
-    info.output = out;
-    info.note = note;
-    if (index < static_cast<int>(groundtruth.size())) info.groundtruth_px = groundtruth[index];
-    cv::Mat canvas = image.clone();
+    info.output = r.output;
+    info.note = r.note;
+    if (r.index < static_cast<int>(groundtruth.size())) info.groundtruth_px = groundtruth[static_cast<std::size_t>(r.index)];
+    cv::Mat canvas = r.image.clone();
     draw_track_overlay(canvas, info);
     if (video) {
-      if (auto s = video->write(canvas); !s) {
-        run_error = s.error().message;
+      if (auto st = video->write(canvas); !st) {
+        run_error = st.error().message;
         return false;
       }
     }
@@ -421,57 +374,24 @@ int run_track(TrackOptions opt) {
         opt.show = false;
       }
     }
-    return true;
+    return !stopped_by_user;
   };
 
   StopSignals signals;
   Progress progress(!opt.quiet, planned);
-  vision::TrackOutput last;
-  last.box_px = *roi;
-  last.confidence = 1.0;
-  last.status = vision::TrackStatus::kTracking;
-  last_time_s = to_seconds(init_frame->t - *t_first);
-  bool ok = emit(init_index, last_time_s, last, init_frame->image, "init");
-  init_frame.reset();
-
-  while (ok && !stopped_by_user && g_stop_signal == 0 && (opt.max_frames <= 0 || track_log.rows() < opt.max_frames)) {
-    progress.update(track_log.rows());
-    auto f = source->next();
-    const int index = next_index++;
-    if (!f) {
-      // A frame that cannot be decoded: reported, recorded as lost at the last box, and skipped.
-      warn("frame " + std::to_string(index) + " skipped: " + f.error().message);
-      stats.corrupt_frames.push_back(index);
-      vision::TrackOutput out = last;
-      out.status = vision::TrackStatus::kLost;
-      out.confidence = 0.0;
-      out.psr.reset();
-      const double t = source_frames ? index / fps : last_time_s;
-      ok = emit(index, t, out, last_image, "corrupt frame: not decoded");
-      continue;
-    }
-    if (!f->has_value()) break;
-    io::Frame frame = std::move(**f);
-    next_index = frame.index + 1;
-    Stopwatch t;
-    std::optional<Result<vision::TrackOutput>> out;
-    try {
-      out.emplace(tracker->update(frame.image, frame.t));
-    } catch (const std::exception& e) {
-      out.emplace(make_error(ErrorCode::kInternal, std::string("exception: ") + e.what()));
-    }
-    stats.tracker_s += t.elapsed_s();
-    ++stats.updates;
-    if (!*out) {
-      run_error = "tracker " + opt.tracker + " failed on frame " + std::to_string(frame.index) + ": " + out->error().message;
-      break;
-    }
-    last = **out;
-    last_time_s = to_seconds(frame.t - *t_first);
-    last_image = frame.image;
-    ok = emit(frame.index, last_time_s, last, frame.image, "");
-  }
-  stats.loop_s = loop_clock.elapsed_s();
+  eval::TrackLoopParams loop;
+  loop.max_rows = opt.max_frames;
+  loop.fps = fps;
+  loop.known_length = source_frames.has_value();
+  loop.tracker_name = opt.tracker;
+  const eval::TrackLoopStats stats = eval::run_tracker_loop(
+      *source, *tracker, std::move(start), *roi, loop, emit,
+      [&] {
+        progress.update(track_log.rows());
+        return g_stop_signal == 0;
+      },
+      warn);
+  if (run_error.empty()) run_error = stats.error;
   progress.finish();
   const bool interrupted = g_stop_signal != 0;
   track_log.close();

@@ -6,8 +6,9 @@ skytrack_add_module(NAME eval
     src/runner.cpp
     src/report.cpp
     src/track_log.cpp
-  PUBLIC_DEPS skytrack::core skytrack::vision opencv_core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS skytrack::io opencv_imgcodecs nlohmann_json::nlohmann_json fmt::fmt
+    src/track_run.cpp
+  PUBLIC_DEPS skytrack::core skytrack::vision skytrack::io opencv_core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS opencv_imgcodecs nlohmann_json::nlohmann_json fmt::fmt
 )
 
 skytrack_add_test(NAME eval_test
