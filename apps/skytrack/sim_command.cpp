@@ -5,9 +5,6 @@
 // every metric. --distance-error-map writes the Fig. 8 map instead.
 #include <unistd.h>
 
-#include <malloc.h>
-#include <sys/mman.h>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
@@ -208,39 +205,8 @@ int run_distance_error_map(const SimOptions& o) {
   return kExitOk;
 }
 
-// Transparent huge pages for the heap that the run's big buffers come from. The start-up writes a few
-// hundred megabytes once (the procedural ground's noise octaves, the texture atlas), and in a virtual
-// machine each 4 KiB page's first-touch fault is slow: with 2 MiB pages the start-up (to the first
-// frame) took 0.94 and 0.82 s instead of 1.26 and 1.24 s (alternating runs, seed 1). The kernel's
-// default policy here is "madvise", so the range is advised: a block below the mmap threshold is taken
-// from the heap untouched, advised and given back, and later blocks are carved from it (the trim
-// threshold keeps it in the heap). What glibc's `glibc.malloc.hugetlb=1` tunable does, without an
-// environment variable. Best effort: where the kernel has no THP or refuses, nothing changes.
-void advise_huge_heap(std::size_t bytes) {
-#if defined(MADV_HUGEPAGE)
-  void* p = std::malloc(bytes);
-  if (p == nullptr) return;
-  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
-  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
-  if (end > begin) (void)madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  std::free(p);
-#else
-  (void)bytes;
-#endif
-}
-
 int run_sim(const SimOptions& o) {
   if (o.distance_error_map) return run_distance_error_map(o);
-  // Every frame is a fresh ~0.7 MB image (640x360 BGR) plus the tracker's buffers; with glibc's defaults
-  // such blocks are mmapped or trimmed back to the OS and page-faulted in again on the next frame. Keep
-  // them in the heap. Process-wide, so it stays here in the app; without it the 30 s of seed 1 took
-  // 4.4-4.8 s of CPU instead of 3.0-3.3 s (docs/BENCHMARKS.md), and a texture-atlas-only huge-page
-  // allocator and a frame-image pool in the simulator did not recover it.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 64 << 20);
-  advise_huge_heap(std::size_t{240} << 20);
   cv::setNumThreads(o.threads);
   auto sc = load_scenario(o);
   if (!sc) {
