@@ -407,4 +407,39 @@ TEST_F(Cli, InterruptKeepsEverythingWritten) {
   EXPECT_EQ(j["frames"], rows);
 }
 
+TEST_F(Cli, AHardKillLeavesEveryWrittenRowReadable) {
+  // SIGKILL mid-run (no handler runs): track.csv holds whole rows up to the last frame, each flushed as
+  // written; a summary.json, if there is one, is whole (written to a temporary file and renamed).
+  const std::string bin = SKYTRACK_BIN;
+  const std::string outdir = (dir_ / "o").string();
+  std::vector<std::string> args = {bin, "track", "-q", "-t", "opencv-csrt", "--no-video", "-o", outdir};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  int status = 0;
+  bool exited = false;
+  for (int i = 0; i < 6000 && !exited; ++i) {
+    if (read_lines(dir_ / "o/track.csv").size() >= 6) break;
+    exited = waitpid(pid, &status, WNOHANG) == pid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!exited) {
+    kill(pid, SIGKILL);
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  }
+  if (exited) GTEST_SKIP() << "the run finished before the kill";
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const auto lines = read_lines(dir_ / "o/track.csv");
+  ASSERT_GE(lines.size(), 6u);
+  EXPECT_EQ(lines[0], kHeader);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto f = split(lines[i], ',');
+    ASSERT_EQ(f.size(), 8u) << "row " << i << " is cut: " << lines[i];
+    EXPECT_EQ(f[0], std::to_string(i - 1));
+  }
+  if (fs::exists(dir_ / "o/summary.json")) EXPECT_NO_THROW((void)nlohmann::json::parse(read_text(dir_ / "o/summary.json")));
+}
+
 }  // namespace
