@@ -3,6 +3,7 @@ add_executable(skytrack
   tracker_registry.cpp
   track_command.cpp
   track_pipeline.cpp
+  stop_signals.cpp
   overlay.cpp
   bench_command.cpp
   sim_command.cpp

@@ -25,6 +25,7 @@
 
 #include "commands.hpp"
 #include "overlay.hpp"
+#include "stop_signals.hpp"
 #include "track_pipeline.hpp"
 #include "skytrack/core/logging.hpp"
 #include "skytrack/core/params.hpp"
@@ -71,29 +72,6 @@ struct TrackOptions {
   double altitude_m = 5.0;     // --pipeline: the camera's height above the ground
   double camera_pitch_deg = -45.0;
   double hfov_deg = 60.0;
-};
-
-volatile std::sig_atomic_t g_stop_signal = 0;
-extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
-
-// Restores the previous handlers when the run ends.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signal = 0;
-    prev_int_ = std::signal(SIGINT, on_stop_signal);
-    prev_term_ = std::signal(SIGTERM, on_stop_signal);
-  }
-  ~StopSignals() {
-    std::signal(SIGINT, prev_int_);
-    std::signal(SIGTERM, prev_term_);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  void (*prev_int_)(int) = SIG_DFL;
-  void (*prev_term_)(int) = SIG_DFL;
 };
 
 bool has_display() {
@@ -388,12 +366,12 @@ int run_track(TrackOptions opt) {
       *source, *tracker, std::move(start), *roi, loop, emit,
       [&] {
         progress.update(track_log.rows());
-        return g_stop_signal == 0;
+        return StopSignals::received() == 0;
       },
       warn);
   if (run_error.empty()) run_error = stats.error;
   progress.finish();
-  const bool interrupted = g_stop_signal != 0;
+  const bool interrupted = StopSignals::received() != 0;
   track_log.close();
   if (video) video->close();
   if (opt.show) {

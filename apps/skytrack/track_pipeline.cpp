@@ -2,13 +2,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <span>
 
 #include "overlay.hpp"
+#include "stop_signals.hpp"
 #include "skytrack/core/params.hpp"
 #include "skytrack/eval/track_log.hpp"
 #include "skytrack/io/atomic_file.hpp"
@@ -21,9 +21,6 @@
 namespace skytrack::app {
 namespace {
 
-volatile std::sig_atomic_t g_pipeline_stop = 0;
-extern "C" void on_pipeline_stop(int sig) { g_pipeline_stop = sig; }
-
 // Stops the replay at a signal or after max_frames (the Timeline ends; everything so far is written).
 class StoppableReplay final : public onboard::Timeline {
  public:
@@ -31,7 +28,7 @@ class StoppableReplay final : public onboard::Timeline {
       : s_(s), max_(max_frames), log_(log) {}
   [[nodiscard]] Timestamp now() const override { return s_.now(); }
   Result<bool> wait_until(Timestamp deadline) override {
-    if (g_pipeline_stop != 0 || (max_ > 0 && log_.rows() >= max_)) return false;
+    if (StopSignals::received() != 0 || (max_ > 0 && log_.rows() >= max_)) return false;
     return s_.wait_until(deadline);
   }
 
@@ -161,14 +158,13 @@ int run_track_pipeline(PipelineTrackInputs in) {
   (*runner)->add_observer(&outputs);
   (*runner)->add_observer(log->get());
 
-  g_pipeline_stop = 0;
-  auto prev_int = std::signal(SIGINT, on_pipeline_stop);
-  auto prev_term = std::signal(SIGTERM, on_pipeline_stop);
+  std::optional<StopSignals> signals;
+  signals.emplace();
   const Stopwatch sw;
   auto stats = (*runner)->run();
   const double wall_s = sw.elapsed_s();
-  std::signal(SIGINT, prev_int);
-  std::signal(SIGTERM, prev_term);
+  const bool interrupted = StopSignals::received() != 0;
+  signals.reset();
   if (video) video->close();
   std::string run_error = !stats ? stats.error().message : outputs.error;
   if (run_error.empty() && !(*log)->error().empty()) run_error = (*log)->error();
@@ -188,7 +184,7 @@ int run_track_pipeline(PipelineTrackInputs in) {
     j["pipeline_wall_s"] = stats->pipeline_wall_s;
     j["end_to_end_fps"] = wall_s > 0 ? track_log->rows() / wall_s : 0.0;
   }
-  j["interrupted"] = g_pipeline_stop != 0;
+  j["interrupted"] = interrupted;
   j["error"] = run_error.empty() ? nlohmann::json(nullptr) : nlohmann::json(run_error);
   if (auto st = io::write_file_atomic((in.out_dir / "summary.json").string(), j.dump(2) + "\n"); !st && run_error.empty())
     run_error = st.error().message;
@@ -204,7 +200,7 @@ int run_track_pipeline(PipelineTrackInputs in) {
     std::cout << buf;
   }
   if (!run_error.empty()) return fail(run_error + " (the outputs hold every frame up to there)");
-  if (g_pipeline_stop != 0) return 130;
+  if (interrupted) return 130;
   return 0;
 }
 

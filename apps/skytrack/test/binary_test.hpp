@@ -3,14 +3,23 @@
 // own scratch directory (kept when the test fails), and run() returns the exit code, stdout and stderr.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
 
 namespace skytrack_test {
 
@@ -61,6 +70,35 @@ class BinaryTest : public ::testing::Test {
     r.out = read_text(dir_ / "stdout.txt");
     r.err = read_text(dir_ / "stderr.txt");
     return r;
+  }
+
+  // Starts `skytrack <args>` (no shell), polls ready() every 10 ms for at most max_polls, then sends
+  // `signal` unless the run has already ended, and waits for it. Returns the wait status, or nothing
+  // when the run ended on its own before it was ready to be signalled (the caller skips).
+  std::optional<int> run_and_signal(const std::vector<std::string>& args, const std::function<bool()>& ready,
+                                    int signal, int max_polls = 6000) const {
+    std::vector<std::string> all = {SKYTRACK_BIN};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) {
+      ADD_FAILURE() << "cannot start " << all[0];
+      return std::nullopt;
+    }
+    int status = 0;
+    for (int i = 0; i < max_polls; ++i) {
+      if (ready()) break;
+      if (waitpid(pid, &status, WNOHANG) == pid) return std::nullopt;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    kill(pid, signal);
+    if (waitpid(pid, &status, 0) != pid) {
+      ADD_FAILURE() << "waitpid failed";
+      return std::nullopt;
+    }
+    return status;
   }
 
   std::string prefix_;

@@ -9,22 +9,17 @@
 #include <opencv2/videoio.hpp>
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace fs = std::filesystem;
-
-extern char** environ;
 
 namespace {
 
@@ -374,28 +369,11 @@ TEST_F(Cli, StartFramePastTheEnd) {
 
 TEST_F(Cli, InterruptKeepsEverythingWritten) {
   // SIGINT mid-run: the CSV and the video hold the same frames, and the video is playable.
-  const std::string bin = SKYTRACK_BIN;
-  const std::string outdir = (dir_ / "o").string();
-  std::vector<std::string> args = {bin, "track", "-q", "-t", "opencv-csrt", "-o", outdir};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  // Wait until a few rows are on disk (bounded by the run finishing on its own).
-  int status = 0;
-  bool exited = false;
-  for (int i = 0; i < 6000 && !exited; ++i) {
-    if (read_lines(dir_ / "o/track.csv").size() >= 6) break;
-    exited = waitpid(pid, &status, WNOHANG) == pid;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  if (!exited) {
-    kill(pid, SIGINT);
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  }
-  ASSERT_TRUE(WIFEXITED(status));
-  const int rc = WEXITSTATUS(status);
+  const auto status = run_and_signal({"track", "-q", "-t", "opencv-csrt", "-o", (dir_ / "o").string()},
+                                     [&] { return read_lines(dir_ / "o/track.csv").size() >= 6; }, SIGINT);
+  if (!status) GTEST_SKIP() << "the run finished before the signal arrived";
+  ASSERT_TRUE(WIFEXITED(*status));
+  const int rc = WEXITSTATUS(*status);
   if (rc == 0) GTEST_SKIP() << "the run finished before the signal arrived";
   EXPECT_EQ(rc, 130);
   const auto rows = static_cast<int>(read_lines(dir_ / "o/track.csv").size()) - 1;
@@ -410,27 +388,10 @@ TEST_F(Cli, InterruptKeepsEverythingWritten) {
 TEST_F(Cli, AHardKillLeavesEveryWrittenRowReadable) {
   // SIGKILL mid-run (no handler runs): track.csv holds whole rows up to the last frame, each flushed as
   // written; a summary.json, if there is one, is whole (written to a temporary file and renamed).
-  const std::string bin = SKYTRACK_BIN;
-  const std::string outdir = (dir_ / "o").string();
-  std::vector<std::string> args = {bin, "track", "-q", "-t", "opencv-csrt", "--no-video", "-o", outdir};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  int status = 0;
-  bool exited = false;
-  for (int i = 0; i < 6000 && !exited; ++i) {
-    if (read_lines(dir_ / "o/track.csv").size() >= 6) break;
-    exited = waitpid(pid, &status, WNOHANG) == pid;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  if (!exited) {
-    kill(pid, SIGKILL);
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  }
-  if (exited) GTEST_SKIP() << "the run finished before the kill";
-  ASSERT_TRUE(WIFSIGNALED(status));
+  const auto status = run_and_signal({"track", "-q", "-t", "opencv-csrt", "--no-video", "-o", (dir_ / "o").string()},
+                                     [&] { return read_lines(dir_ / "o/track.csv").size() >= 6; }, SIGKILL);
+  if (!status) GTEST_SKIP() << "the run finished before the kill";
+  ASSERT_TRUE(WIFSIGNALED(*status));
   const auto lines = read_lines(dir_ / "o/track.csv");
   ASSERT_GE(lines.size(), 6u);
   EXPECT_EQ(lines[0], kHeader);
@@ -439,7 +400,10 @@ TEST_F(Cli, AHardKillLeavesEveryWrittenRowReadable) {
     ASSERT_EQ(f.size(), 8u) << "row " << i << " is cut: " << lines[i];
     EXPECT_EQ(f[0], std::to_string(i - 1));
   }
-  if (fs::exists(dir_ / "o/summary.json")) EXPECT_NO_THROW((void)nlohmann::json::parse(read_text(dir_ / "o/summary.json")));
+  if (fs::exists(dir_ / "o/summary.json")) {
+    nlohmann::json summary;
+    EXPECT_NO_THROW(summary = nlohmann::json::parse(read_text(dir_ / "o/summary.json")));
+  }
 }
 
 }  // namespace

@@ -6,14 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <chrono>
-#include <thread>
-#include <vector>
 
 #include <algorithm>
 #include <cstdlib>
@@ -23,8 +17,6 @@
 #include <string>
 
 namespace fs = std::filesystem;
-
-extern char** environ;
 
 namespace {
 
@@ -129,27 +121,10 @@ TEST_F(SimCli, DistanceErrorMapIsWritten) {
 TEST_F(SimCli, AHardKillKeepsTheFinishedRunsWhole) {
   // SIGKILL while the second of three runs goes: the first run's files are whole (each written to a
   // temporary file and renamed), with no half-written summary anywhere.
-  const std::string bin = SKYTRACK_BIN;
-  const std::string outdir = (dir_ / "o").string();
-  std::vector<std::string> args = {bin, "sim", "--runs", "3", "--duration", "4", "--seed", "4", "--no-video",
-                                   "--no-plots", "-q", "--output", outdir};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  int status = 0;
-  bool exited = false;
-  for (int i = 0; i < 12000 && !exited; ++i) {
-    if (fs::exists(dir_ / "o/seed_4/summary.json")) break;
-    exited = waitpid(pid, &status, WNOHANG) == pid;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  if (!exited) {
-    kill(pid, SIGKILL);
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  }
-  if (exited) GTEST_SKIP() << "the runs finished before the kill";
+  const auto status = run_and_signal({"sim", "--runs", "3", "--duration", "4", "--seed", "4", "--no-video", "--no-plots",
+                                      "-q", "--output", (dir_ / "o").string()},
+                                     [&] { return fs::exists(dir_ / "o/seed_4/summary.json"); }, SIGKILL, 12000);
+  if (!status) GTEST_SKIP() << "the runs finished before the kill";
   const nlohmann::json first = json("o/seed_4/summary.json");
   EXPECT_EQ(first["seed"], 4);
   for (const char* csv : {"o/seed_4/frames.csv", "o/seed_4/control.csv"}) {
@@ -164,8 +139,12 @@ TEST_F(SimCli, AHardKillKeepsTheFinishedRunsWhole) {
     }
     EXPECT_GT(rows, 10) << csv;
   }
-  if (fs::exists(dir_ / "o/summary.json")) EXPECT_NO_THROW((void)json("o/summary.json"));
-  if (fs::exists(dir_ / "o/seed_5/summary.json")) EXPECT_NO_THROW((void)json("o/seed_5/summary.json"));
+  for (const char* summary : {"o/summary.json", "o/seed_5/summary.json"}) {
+    if (fs::exists(dir_ / summary)) {
+      nlohmann::json j;
+      EXPECT_NO_THROW(j = json(summary)) << summary;
+    }
+  }
 }
 
 }  // namespace

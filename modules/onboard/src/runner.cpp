@@ -75,12 +75,14 @@ Result<std::unique_ptr<OnboardRunner>> OnboardRunner::create(const RunnerParams&
   if (!(params.control_hz > 0.0) || !std::isfinite(params.control_hz))
     return make_error(ErrorCode::kInvalidArgument, "OnboardRunner: control_hz must be positive and finite");
   AdaptedParams adapted{pipeline_params, {}};
-  if (params.adapt_to_hardware) adapted = adapt_pipeline_params(pipeline_params, camera.mount(), vehicle.info());
+  const CameraMount mount = camera.mount();
+  if (params.adapt_to_hardware) adapted = adapt_pipeline_params(pipeline_params, mount, vehicle.info());
   auto pipe = pipeline::Pipeline::create(adapted.params, camera.camera(), std::move(tracker));
   if (!pipe) return pipe.error();
   std::unique_ptr<OnboardRunner> r(
       new OnboardRunner(params, std::move(*pipe), nav_params, timeline, camera, vehicle, selector));
   r->overrides_ = std::move(adapted.overrides);
+  r->gimbal_controllable_ = mount.gimbal_controllable;
   return r;
 }
 
@@ -210,7 +212,7 @@ Status OnboardRunner::handle_frame(const CameraFrame& frame, Timestamp now) {
       g.t = now;
       g.pitch_rate_rad_s = out->gimbal.pitch_rate_rad_s;
       g.yaw_rate_rad_s = out->gimbal.yaw_rate_rad_s;
-      if (camera_.mount().gimbal_controllable) {
+      if (gimbal_controllable_) {
         if (auto st = vehicle_.send_gimbal(g); !st) return st;
       }
     }

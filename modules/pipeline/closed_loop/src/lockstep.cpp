@@ -19,27 +19,16 @@ onboard::CameraMount camera_mount(const sim::Scenario& sc) {
 onboard::VehicleInfo vehicle_info(const sim::Scenario& sc) {
   const sim::VehicleParams& v = sc.vehicle;
   onboard::VehicleInfo i;
+  const auto take = [&i](const char* name, const auto& model) {
+    i.name = name;
+    i.max_speed_m_s = model.speed_max_m_s;
+    i.max_yaw_rate_deg_s = model.yaw_rate_max_deg_s;
+  };
   switch (v.model) {
-    case sim::VehicleModel::kPointMass:
-      i.name = "simulator (point mass)";
-      i.max_speed_m_s = v.point_mass.speed_max_m_s;
-      i.max_yaw_rate_deg_s = v.point_mass.yaw_rate_max_deg_s;
-      break;
-    case sim::VehicleModel::kQuadrotor:
-      i.name = "simulator (quadrotor)";
-      i.max_speed_m_s = v.quadrotor.speed_max_m_s;
-      i.max_yaw_rate_deg_s = v.quadrotor.yaw_rate_max_deg_s;
-      break;
-    case sim::VehicleModel::kArDroneHuang:
-      i.name = "simulator (AR.Drone, Huang)";
-      i.max_speed_m_s = v.ardrone_huang.speed_max_m_s;
-      i.max_yaw_rate_deg_s = v.ardrone_huang.yaw_rate_max_deg_s;
-      break;
-    case sim::VehicleModel::kArDronePereira:
-      i.name = "simulator (AR.Drone, Pereira)";
-      i.max_speed_m_s = v.ardrone_pereira.speed_max_m_s;
-      i.max_yaw_rate_deg_s = v.ardrone_pereira.yaw_rate_max_deg_s;
-      break;
+    case sim::VehicleModel::kPointMass: take("simulator (point mass)", v.point_mass); break;
+    case sim::VehicleModel::kQuadrotor: take("simulator (quadrotor)", v.quadrotor); break;
+    case sim::VehicleModel::kArDroneHuang: take("simulator (AR.Drone, Huang)", v.ardrone_huang); break;
+    case sim::VehicleModel::kArDronePereira: take("simulator (AR.Drone, Pereira)", v.ardrone_pereira); break;
   }
   i.hold_altitude_m = v.initial.altitude_m;
   return i;

@@ -158,6 +158,7 @@ class OnboardRunner {
   RunnerStats stats_;
   control::TrackingMode mode_ = control::TrackingMode::kHold;
   double hold_altitude_m_ = 5.0;
+  bool gimbal_controllable_ = true;   // the camera's mount, read once at creation
   int64_t control_index_ = 0;
 };
 
