@@ -42,4 +42,5 @@ skytrack_add_benchmark(NAME sim_bench
 
 skytrack_add_test(NAME sim_test
   SOURCES test/scenario_test.cpp test/simulator_test.cpp test/camera_sensor_test.cpp test/target_test.cpp test/mesh_test.cpp
+    test/ground_texture_test.cpp
   DEPS skytrack::sim opencv_imgproc opencv_imgcodecs yaml-cpp)

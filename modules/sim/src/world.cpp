@@ -166,6 +166,202 @@ cv::Mat make_procedural_ground(int size_px, double size_m, uint64_t seed) {
   return out;
 }
 
+namespace {
+
+// Draws a polyline on a tileable image with wrap-around (the 3x3 neighbouring copies), so the tile stays seamless.
+void wrapped_polyline(cv::Mat& img, const std::vector<cv::Point>& pts, const cv::Scalar& color, int width) {
+  const int size_px = img.cols;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      std::vector<cv::Point> shifted;
+      for (const auto& q : pts) shifted.emplace_back(q.x + dx * size_px, q.y + dy * size_px);
+      cv::polylines(img, shifted, false, color, width, cv::LINE_AA);
+    }
+}
+
+// A wandering polyline of `n` points from a random start (pixel coordinates, may leave the tile).
+std::vector<cv::Point> random_walk(int size_px, int n, double step_px, double turn_sigma_rad, Rng& rng) {
+  std::vector<cv::Point> pts;
+  cv::Point2d p(rng.uniform(0, size_px), rng.uniform(0, size_px));
+  double heading = rng.uniform(0, 2 * kPi);
+  for (int i = 0; i < n; ++i) {
+    pts.emplace_back(static_cast<int>(p.x), static_cast<int>(p.y));
+    heading += rng.normal(0.0, turn_sigma_rad);
+    p += cv::Point2d(std::cos(heading) * step_px, std::sin(heading) * step_px);
+  }
+  return pts;
+}
+
+// Tileable value noise with cells_x by cells_y lattice cells (anisotropic when they differ), cubic
+// interpolation; the same construction as value_noise (which the grass texture keeps, byte for byte).
+cv::Mat value_noise_xy(int size, int cells_x, int cells_y, Rng& rng) {
+  cv::Mat lattice(cells_y, cells_x, CV_32F);
+  for (int y = 0; y < cells_y; ++y)
+    for (int x = 0; x < cells_x; ++x) lattice.at<float>(y, x) = static_cast<float>(rng.uniform());
+  cv::Mat padded;
+  cv::copyMakeBorder(lattice, padded, 2, 2, 2, 2, cv::BORDER_WRAP);
+  const double sx = static_cast<double>(size) / cells_x, sy = static_cast<double>(size) / cells_y;
+  cv::Mat up;
+  cv::resize(padded, up, cv::Size(static_cast<int>(std::lround((cells_x + 4) * sx)), static_cast<int>(std::lround((cells_y + 4) * sy))),
+             0, 0, cv::INTER_CUBIC);
+  const int ox = static_cast<int>(std::lround(2 * sx)), oy = static_cast<int>(std::lround(2 * sy));
+  return up(cv::Rect(ox, oy, size, size)).clone();
+}
+
+// A filled disc, drawn with wrap-around.
+void wrapped_disc(cv::Mat& img, const cv::Point& c, int radius, const cv::Scalar& color) {
+  const int size_px = img.cols;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const cv::Point q(c.x + dx * size_px, c.y + dy * size_px);
+      if (q.x + radius < 0 || q.y + radius < 0 || q.x - radius >= size_px || q.y - radius >= size_px) continue;
+      cv::circle(img, q, radius, color, -1, cv::LINE_AA);
+    }
+}
+
+cv::Mat to_8u(const cv::Mat& img) {
+  cv::Mat out;
+  img.convertTo(out, CV_8UC3, 255.0);
+  return out;
+}
+
+}  // namespace
+
+cv::Mat make_water_ground(int size_px, double size_m, uint64_t seed) {
+  Rng rng(seed, "world_ground_water");
+  auto cells = [&](double feature_m) { return std::max(2, static_cast<int>(std::lround(size_m / feature_m))); };
+  const cv::Mat depth = fbm(size_px, cells(20.0), 4, rng);  // deep / shallow tone, 20 m and finer
+  const cv::Mat swell = fbm(size_px, cells(3.0), 3, rng);   // wave groups
+  // Ripples: crests across the wind (lattice cells 4x finer across than along: 25 cm by 1 m), and a
+  // finer isotropic chop.
+  const int across = std::min(size_px, cells(0.25)), along = std::max(2, across / 4);
+  const cv::Mat crests = value_noise_xy(size_px, across, along, rng);
+  const cv::Mat chop = value_noise_xy(size_px, std::min(size_px, cells(0.6)), std::min(size_px, cells(0.6)), rng);
+  const cv::Mat ripples = 0.65 * crests + 0.35 * chop;
+  const cv::Mat sparkle = value_noise_xy(size_px, std::min(size_px, cells(0.08)), std::min(size_px, cells(0.2)), rng);
+  cv::Mat img(size_px, size_px, CV_32FC3);
+  const cv::Vec3f deep(0.32f, 0.22f, 0.08f), shallow(0.46f, 0.40f, 0.20f);  // BGR: dark blue-green to teal
+  for (int y = 0; y < size_px; ++y) {
+    for (int x = 0; x < size_px; ++x) {
+      const float t = std::clamp((depth.at<float>(y, x) - 0.3f) * 2.0f, 0.0f, 1.0f);
+      cv::Vec3f c = deep * (1.0f - t) + shallow * t;
+      const float r = ripples.at<float>(y, x), w = swell.at<float>(y, x);
+      const float k = 0.70f + 0.35f * w + 0.45f * (r - 0.5f) + static_cast<float>(rng.uniform(-0.04, 0.04));
+      c *= k;
+      // Glints: the highest crests of the fine chop, in the wave groups, reflect the sky (a few cm wide).
+      const float g = sparkle.at<float>(y, x);
+      const float glint = std::clamp((g - 0.78f) * 5.0f, 0.0f, 1.0f) * std::clamp((w - 0.45f) * 4.0f, 0.0f, 1.0f);
+      c = c * (1.0f - 0.7f * glint) + cv::Vec3f(0.85f, 0.84f, 0.80f) * (0.7f * glint);
+      img.at<cv::Vec3f>(y, x) = c;
+    }
+  }
+  // A few floating leaves / debris, 3-8 cm.
+  const double px_per_m = size_px / size_m;
+  const int dots = static_cast<int>(size_m * size_m / 40.0);
+  for (int i = 0; i < dots; ++i) {
+    const cv::Point c(rng.uniform_int(0, size_px - 1), rng.uniform_int(0, size_px - 1));
+    wrapped_disc(img, c, std::max(1, static_cast<int>(std::lround(rng.uniform(0.015, 0.04) * px_per_m))),
+                 cv::Scalar(0.18, 0.35, 0.40));
+  }
+  return to_8u(img);
+}
+
+cv::Mat make_snow_ground(int size_px, double size_m, uint64_t seed) {
+  Rng rng(seed, "world_ground_snow");
+  auto cells = [&](double feature_m) { return std::max(2, static_cast<int>(std::lround(size_m / feature_m))); };
+  const cv::Mat drift = fbm(size_px, cells(10.0), 5, rng);   // drifts and hollows
+  const cv::Mat patches = fbm(size_px, cells(14.0), 4, rng); // melted patches (grass and soil show through)
+  const cv::Mat grain = fbm(size_px, std::min(size_px, cells(0.3)), 2, rng);  // crust, 30 cm and finer
+  cv::Mat img(size_px, size_px, CV_32FC3);
+  const cv::Vec3f snow_lit(0.94f, 0.93f, 0.92f), snow_shade(0.86f, 0.78f, 0.72f), ground(0.22f, 0.30f, 0.30f);  // BGR
+  for (int y = 0; y < size_px; ++y) {
+    for (int x = 0; x < size_px; ++x) {
+      const float t = std::clamp((drift.at<float>(y, x) - 0.25f) * 2.0f, 0.0f, 1.0f);
+      cv::Vec3f c = snow_shade * (1.0f - t) + snow_lit * t;
+      const float s = std::clamp((patches.at<float>(y, x) - 0.66f) * 10.0f, 0.0f, 1.0f);
+      c = c * (1.0f - s) + ground * s;
+      const float texel = static_cast<float>(rng.uniform(-0.03, 0.03));
+      img.at<cv::Vec3f>(y, x) = c * (0.90f + 0.14f * grain.at<float>(y, x) + texel);
+    }
+  }
+  // Footprint and ski tracks: faint bluish-grey lines with wrap-around.
+  const double px_per_m = size_px / size_m;
+  const int n_tracks = std::max(1, static_cast<int>(std::lround(rng.uniform(0.5, 1.5) * size_m * size_m / 800.0)));
+  for (int k = 0; k < n_tracks; ++k) {
+    const auto pts = random_walk(size_px, 12, std::min(10.0, size_m / 8.0) * px_per_m, 0.3, rng);
+    const int width = std::max(1, static_cast<int>(rng.uniform(0.15, 0.3) * px_per_m));
+    wrapped_polyline(img, pts, cv::Scalar(0.86, 0.80, 0.76), width);
+  }
+  // Scattered twigs and stones.
+  const int dots = static_cast<int>(size_m * size_m / 6.0);
+  for (int i = 0; i < dots; ++i) {
+    const cv::Point c(rng.uniform_int(0, size_px - 1), rng.uniform_int(0, size_px - 1));
+    wrapped_disc(img, c, std::max(1, static_cast<int>(std::lround(rng.uniform(0.0125, 0.03) * px_per_m))),
+                 cv::Scalar(0.25, 0.28, 0.32));
+  }
+  return to_8u(img);
+}
+
+cv::Mat make_asphalt_ground(int size_px, double size_m, uint64_t seed) {
+  Rng rng(seed, "world_ground_asphalt");
+  auto cells = [&](double feature_m) { return std::max(2, static_cast<int>(std::lround(size_m / feature_m))); };
+  const cv::Mat wear = fbm(size_px, cells(12.0), 5, rng);   // worn and patched areas
+  const cv::Mat grain = fbm(size_px, std::min(size_px, cells(0.2)), 2, rng);
+  cv::Mat img(size_px, size_px, CV_32FC3);
+  for (int y = 0; y < size_px; ++y) {
+    for (int x = 0; x < size_px; ++x) {
+      const float w = wear.at<float>(y, x);
+      const float g = 0.20f + 0.16f * w + 0.06f * grain.at<float>(y, x) + static_cast<float>(rng.uniform(-0.05, 0.05));
+      img.at<cv::Vec3f>(y, x) = cv::Vec3f(g * 1.02f, g, g * 0.98f);
+    }
+  }
+  // Tar-sealed cracks: dark wandering lines.
+  const double px_per_m = size_px / size_m;
+  const int n_cracks = std::max(1, static_cast<int>(std::lround(size_m * size_m / 300.0)));
+  for (int k = 0; k < n_cracks; ++k) {
+    const auto pts = random_walk(size_px, 8, 0.8 * px_per_m, 0.6, rng);
+    wrapped_polyline(img, pts, cv::Scalar(0.09, 0.09, 0.09), std::max(1, static_cast<int>(0.05 * px_per_m)));
+  }
+  // Road markings: a dashed white line every `lane_m` across the tile, north-south and east-west, at whole
+  // divisions of the tile so that it stays seamless (3 m dashes, 3 m gaps, 12 cm wide).
+  const int lanes = std::max(1, static_cast<int>(std::lround(size_m / 12.8)));
+  const double lane_px = static_cast<double>(size_px) / lanes;
+  const int width = std::max(1, static_cast<int>(std::lround(0.12 * px_per_m)));
+  const double dash_px = 3.0 * px_per_m;
+  const int dashes = std::max(1, static_cast<int>(std::lround(size_px / (2.0 * dash_px))));
+  const double period_px = static_cast<double>(size_px) / dashes;
+  const cv::Scalar paint(0.80, 0.82, 0.84), yellow(0.15, 0.70, 0.85);
+  for (int l = 0; l < lanes; ++l) {
+    const int pos = static_cast<int>(std::lround((l + 0.5) * lane_px));
+    for (int d = 0; d < dashes; ++d) {
+      const int a = static_cast<int>(std::lround(d * period_px)), b = static_cast<int>(std::lround(d * period_px + 0.5 * period_px));
+      cv::line(img, {pos, a}, {pos, b}, paint, width, cv::LINE_AA);
+      cv::line(img, {a, pos}, {b, pos}, l % 2 == 0 ? yellow : paint, width, cv::LINE_AA);
+    }
+  }
+  // Oil stains.
+  const int stains = static_cast<int>(size_m * size_m / 60.0);
+  for (int i = 0; i < stains; ++i) {
+    const cv::Point c(rng.uniform_int(0, size_px - 1), rng.uniform_int(0, size_px - 1));
+    const int r = std::max(1, static_cast<int>(std::lround(rng.uniform(0.1, 0.4) * px_per_m)));
+    wrapped_disc(img, c, r, cv::Scalar(0.13, 0.13, 0.13));
+  }
+  return to_8u(img);
+}
+
+const std::vector<std::string>& procedural_ground_textures() {
+  static const std::vector<std::string> names = {"procedural", "grass", "water", "snow", "asphalt"};
+  return names;
+}
+
+std::optional<cv::Mat> make_named_ground(const std::string& texture, int size_px, double size_m, uint64_t seed) {
+  if (texture == "procedural" || texture == "grass") return make_procedural_ground(size_px, size_m, seed);
+  if (texture == "water") return make_water_ground(size_px, size_m, seed);
+  if (texture == "snow") return make_snow_ground(size_px, size_m, seed);
+  if (texture == "asphalt") return make_asphalt_ground(size_px, size_m, seed);
+  return std::nullopt;
+}
+
 cv::Mat make_detail_texture(int size_px, double strength, uint64_t seed) {
   Rng rng(seed, "world_detail");
   const cv::Mat n = fbm(size_px, std::max(2, size_px / 16), 3, rng);
@@ -322,8 +518,8 @@ Result<GroundTexture> World::make_ground_texture(uint64_t seed) const {
   t.extent_m = g.extent_m;
   t.detail_tile_m = g.detail_tile_m;
   if (g.detail_strength > 0.0) t.detail_bgr = make_detail_texture(g.detail_size_px, g.detail_strength, seed);
-  if (g.texture == "procedural") {
-    t.macro_bgr = make_procedural_ground(g.procedural_size_px, g.procedural_size_m, seed);
+  if (auto macro = make_named_ground(g.texture, g.procedural_size_px, g.procedural_size_m, seed)) {
+    t.macro_bgr = std::move(*macro);
     t.size_n_m = t.size_e_m = g.procedural_size_m;
     t.north_max_m = 0.5 * g.procedural_size_m;
     t.east_min_m = -0.5 * g.procedural_size_m;
@@ -339,7 +535,7 @@ Result<GroundTexture> World::make_ground_texture(uint64_t seed) const {
     t.east_min_m = g.image_center_e_m - 0.5 * t.size_e_m;
     t.mirror = true;
   } else {
-    return make_error(ErrorCode::kInvalidArgument, "world.ground.texture: '" + g.texture + "' is not one of: procedural, image");
+    return make_error(ErrorCode::kInvalidArgument, "world.ground.texture: '" + g.texture + "' is not one of: procedural (grass), grass, water, snow, asphalt, image");
   }
   return t;
 }

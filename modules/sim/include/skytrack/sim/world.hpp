@@ -18,7 +18,8 @@
 namespace skytrack::sim {
 
 struct GroundParams {
-  std::string texture = "procedural";  // procedural | image (an aerial image, north up)
+  std::string texture = "procedural";  // procedural (grass; also "grass") | water | snow | asphalt | image (an
+                                       // aerial image, north up); the procedural ones use procedural_size_*
   std::string image_path;              // used when texture = image
   double image_width_m = 200.0;        // metres covered by the image width (the height follows its aspect)
   double image_center_n_m = 0.0;       // world position of the image centre
@@ -186,6 +187,16 @@ class World {
 
 // Procedural, tileable ground texture: grass with soil patches, gravel paths and scattered detail.
 cv::Mat make_procedural_ground(int size_px, double size_m, uint64_t seed);
+// The other procedural, tileable ground textures (each from its own "world" stream, deterministic per seed):
+// open water (depth tone, wind ripples, glints, floating debris), snow (drifts, melted patches, tracks,
+// twigs), asphalt (wear, sealed cracks, dashed lane markings every 12.8 m, oil stains).
+cv::Mat make_water_ground(int size_px, double size_m, uint64_t seed);
+cv::Mat make_snow_ground(int size_px, double size_m, uint64_t seed);
+cv::Mat make_asphalt_ground(int size_px, double size_m, uint64_t seed);
+// The names world.ground.texture accepts for a procedural texture, and the texture of a name (nullopt for
+// an unknown name or "image").
+const std::vector<std::string>& procedural_ground_textures();
+std::optional<cv::Mat> make_named_ground(const std::string& texture, int size_px, double size_m, uint64_t seed);
 // Fine tileable detail texture centred on mid-grey.
 cv::Mat make_detail_texture(int size_px, double strength, uint64_t seed);
 
