@@ -27,6 +27,7 @@
 #include "overlay.hpp"
 #include "skytrack/closed_loop/closed_loop.hpp"
 #include "skytrack/closed_loop/report.hpp"
+#include "skytrack/closed_loop/suite.hpp"
 #include "skytrack/core/params.hpp"
 #include "skytrack/estimation/geolocation.hpp"
 #include "skytrack/io/atomic_file.hpp"
@@ -60,6 +61,12 @@ struct SimOptions {
   bool distance_error_map = false;
   int map_samples = 400;
   int threads = 1;              // OpenCV worker threads (1: the loop on one core, plus the renderer's thread)
+  // --suite [MANIFEST]: every scenario x seed of a suite manifest, one table.
+  bool suite = false;
+  std::string suite_manifest;   // empty: modules/sim/scenarios/suite.yaml of the source tree
+  std::string suite_filter;     // regex on the entry names
+  int seeds_per_scenario = 0;   // > 0: the first N seeds of each seed set
+  bool seed_given = false, runs_given = false, scenario_given = false, video_given = false;
 };
 
 // ---------------------------------------------------------------------------------------------------
@@ -205,7 +212,141 @@ int run_distance_error_map(const SimOptions& o) {
   return kExitOk;
 }
 
+// skytrack sim --suite: every scenario x seed of a manifest (closed_loop/suite.hpp), no video and no plots
+// per run; writes suite.md, suite.csv, suite.json (rewritten after every run, so a stopped suite keeps what
+// it finished), suite.png, and each run's files under runs/<scenario>/<seeds>_seed_<n>/.
+int run_suite_command(const SimOptions& o) {
+  cv::setNumThreads(o.threads);
+  if (o.scenario_given || o.seed_given || o.runs_given || o.video_given || o.distance_error_map) {
+    std::cerr << "skytrack sim: --suite runs the manifest's scenarios and seeds: --scenario, --seed, --runs, "
+                 "--video-all and --distance-error-map do not apply (use --suite-filter and --seeds-per-scenario)\n";
+    return kExitUsage;
+  }
+  const std::string manifest_path =
+      o.suite_manifest.empty() ? std::string(SKYTRACK_SOURCE_DIR) + "/modules/sim/scenarios/suite.yaml" : o.suite_manifest;
+  auto manifest = closed_loop::load_suite_manifest(manifest_path);
+  if (!manifest) {
+    std::cerr << "skytrack sim: --suite: " << manifest.error().message << "\n";
+    return kExitUsage;
+  }
+  auto plan = closed_loop::plan_suite(*manifest, {o.suite_filter, o.seeds_per_scenario});
+  if (!plan) {
+    std::cerr << "skytrack sim: " << plan.error().message << "\n";
+    return kExitUsage;
+  }
+  closed_loop::SuiteRunConfig cfg;
+  if (!o.config.empty()) {
+    auto p = load_params_file<closed_loop::ClosedLoopParams>(o.config);
+    if (!p) {
+      std::cerr << "skytrack sim: --config: " << p.error().message << "\n";
+      return kExitUsage;
+    }
+    cfg.params = *p;
+  }
+  cfg.params.pipeline.follower.law = o.controller == "pid" ? control::FollowingLaw::kPid : control::FollowingLaw::kLyapunov;
+  cfg.controller = o.controller;
+  cfg.tracker = o.tracker;
+  cfg.duration_s = o.duration_s;
+  cfg.no_render = o.no_render;
+  const auto registry = make_tracker_registry();
+  if (o.tracker != "truth" && !registry.contains(o.tracker)) {
+    std::cerr << "skytrack sim: --tracker: unknown tracker '" << o.tracker << "'\n";
+    return kExitUsage;
+  }
+  YAML::Node tracker_params;
+  if (!o.tracker_config.empty()) {
+    auto node = load_yaml_file(o.tracker_config);
+    if (!node) {
+      std::cerr << "skytrack sim: --tracker-config: " << node.error().message << "\n";
+      return kExitUsage;
+    }
+    tracker_params = *node;
+  }
+  cfg.make_tracker = [&]() -> Result<closed_loop::TrackerChoice> {
+    if (o.tracker == "truth") return closed_loop::TrackerChoice::truth();
+    auto made = registry.create(o.tracker, tracker_params);
+    if (!made) return made.error();
+    return closed_loop::TrackerChoice::of(std::move(*made));
+  };
+  std::error_code ec;
+  fs::create_directories(o.output, ec);
+  if (ec) {
+    std::cerr << "skytrack sim: cannot create " << o.output << ": " << ec.message() << "\n";
+    return kExitError;
+  }
+  const std::string command = [&] {
+    std::string c = "skytrack sim --suite " + manifest_path + " --controller " + o.controller + " --tracker " + o.tracker;
+    if (!o.suite_filter.empty()) c += " --suite-filter '" + o.suite_filter + "'";
+    if (o.seeds_per_scenario > 0) c += " --seeds-per-scenario " + std::to_string(o.seeds_per_scenario);
+    if (o.duration_s > 0) c += " --duration " + format_number("%g", o.duration_s);
+    if (o.no_render) c += " --no-render";
+    if (!o.config.empty()) c += " --config " + o.config;
+    if (!o.tracker_config.empty()) c += " --tracker-config " + o.tracker_config;
+    return c + " --output " + o.output;
+  }();
+  const nlohmann::json meta = {{"command", command}, {"tracker", o.tracker}, {"controller", o.controller},
+                               {"duration_override_s", o.duration_s}, {"planned_runs", plan->size()}};
+  const std::string title = "skytrack sim --suite " + (manifest->name.empty() ? manifest_path : manifest->name) + ", tracker " +
+                            o.tracker + ", controller " + o.controller;
+  const std::string header = "Suite `" + manifest->name + "` (" + manifest_path + "), tracker `" + o.tracker + "`, controller `" +
+                             o.controller + "`.\n\nCommand: `" + command + "`";
+  std::vector<std::string> write_errors;
+  auto write_tables = [&](const std::vector<closed_loop::SuiteRunOutcome>& outcomes, bool with_plot) {
+    const closed_loop::SuiteTable table = closed_loop::suite_table(*manifest, *plan, outcomes);
+    std::vector<std::pair<std::string, std::string>> files = {
+        {"suite.md", closed_loop::suite_markdown(table, header)},
+        {"suite.csv", closed_loop::suite_csv(table)},
+        {"suite.json", closed_loop::suite_json(table, outcomes, *manifest, meta).dump(2) + "\n"}};
+    if (with_plot) {
+      auto png = closed_loop::suite_plot_png(table, title);
+      if (png) files.emplace_back("suite.png", std::move(*png));
+      else write_errors.push_back(png.error().message);
+    }
+    for (const auto& [name, text] : files)
+      if (auto st = io::write_file_atomic((fs::path(o.output) / name).string(), text); !st) write_errors.push_back(st.error().message);
+    return table;
+  };
+  Progress progress(!o.quiet, static_cast<int>(plan->size()));
+  closed_loop::SuiteHooks hooks;
+  hooks.on_start = [&](const closed_loop::SuiteRunSpec& s, std::size_t k, std::size_t total) {
+    if (!o.quiet)
+      std::cerr << "skytrack sim: suite run " << k + 1 << "/" << total << ": " << manifest->entries[s.entry].name << " ("
+                << closed_loop::to_string(s.set) << " seeds), seed " << s.seed << "\n";
+    progress.start_run(static_cast<int>(k), s.seed);
+  };
+  hooks.on_progress = [&](double t, double d) { progress.update(t, d); };
+  hooks.on_result = [&](const closed_loop::SuiteRunSpec& s, const closed_loop::RunResult& r, const sim::Scenario& sc) -> Status {
+    progress.end_run();
+    const fs::path dir = fs::path(o.output) / "runs" / manifest->entries[s.entry].name /
+                         (std::string(closed_loop::to_string(s.set)) + "_seed_" + std::to_string(s.seed));
+    std::error_code e;
+    fs::create_directories(dir, e);
+    if (e) return make_error(ErrorCode::kIoError, "cannot create " + dir.string() + ": " + e.message());
+    auto j = closed_loop::write_run(dir, r, sc, o.controller, o.tracker);
+    if (!j) return j.error();
+    if (!o.quiet) std::cerr << "skytrack sim: " << closed_loop::human_summary(r) << std::flush;
+    return ok_status();
+  };
+  hooks.on_done = [&](const std::vector<closed_loop::SuiteRunOutcome>& outcomes) {
+    progress.end_run();
+    const auto& last = outcomes.back();
+    if (!last.ok) std::cerr << "skytrack sim: seed " << last.spec.seed << " failed: " << last.error << "\n";
+    write_tables(outcomes, false);
+  };
+  const auto outcomes = closed_loop::run_suite(*manifest, *plan, cfg, hooks);
+  write_tables(outcomes, true);
+  std::ifstream md(fs::path(o.output) / "suite.md");
+  std::cout << md.rdbuf();
+  for (const auto& e : write_errors) std::cerr << "skytrack sim: " << e << "\n";
+  std::cout << "outputs in " << o.output << "\n";
+  int failed = 0;
+  for (const auto& r : outcomes) failed += r.ok ? 0 : 1;
+  if (failed > 0) std::cerr << "skytrack sim: " << failed << " of " << outcomes.size() << " suite runs failed (see suite.md)\n";
+  return write_errors.empty() ? kExitOk : kExitError;
+}
+
 int run_sim(const SimOptions& o) {
+  if (o.suite) return run_suite_command(o);
   if (o.distance_error_map) return run_distance_error_map(o);
   cv::setNumThreads(o.threads);
   auto sc = load_scenario(o);
@@ -397,7 +538,24 @@ void add_sim_command(CLI::App& app, CommandRun& run) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->add_option("--map-samples", opt->map_samples, "Monte Carlo samples per map cell")->check(CLI::Range(1, 1000000));
-  cmd->callback([opt, &run] { run = [opt] { return run_sim(*opt); }; });
+  auto* suite = cmd->add_option("--suite", opt->suite_manifest,
+                                "Run every scenario x seed of a suite manifest and write one table (suite.md, .csv, .json, .png); "
+                                "default manifest: modules/sim/scenarios/suite.yaml")
+                    ->expected(0, 1);
+  cmd->add_option("--suite-filter", opt->suite_filter, "With --suite: only the entries whose name matches this regex")
+      ->needs(suite);
+  cmd->add_option("--seeds-per-scenario", opt->seeds_per_scenario,
+                  "With --suite: only the first N seeds of each seed set (tuning, held-out, report)")
+      ->check(CLI::Range(1, 100000))
+      ->needs(suite);
+  cmd->callback([opt, cmd, &run] {
+    opt->suite = cmd->count("--suite") > 0;
+    opt->seed_given = cmd->count("--seed") > 0;
+    opt->runs_given = cmd->count("--runs") > 0;
+    opt->scenario_given = cmd->count("--scenario") > 0;
+    opt->video_given = cmd->count("--video-all") > 0;
+    run = [opt] { return run_sim(*opt); };
+  });
 }
 
 }  // namespace skytrack::app

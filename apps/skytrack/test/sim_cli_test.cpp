@@ -109,6 +109,65 @@ TEST_F(SimCli, TheTruthTrackerRunsWithoutRendering) {
   EXPECT_CONTAINS(r.err, "render");
 }
 
+// `sim --suite` on a 2-scenario manifest plus one scenario that cannot load: one table, a row per scenario
+// and seed set, the failing scenario reported in its row and the others complete (issue 18 item 4).
+TEST_F(SimCli, SuiteRunsEveryScenarioAndSeedIntoOneTable) {
+  const std::string scenarios = SKYTRACK_SOURCE_DIR "/modules/sim/scenarios/";
+  {
+    std::ofstream f(dir_ / "broken.yaml");
+    f << "vehicle: {model: blimp}\n";
+  }
+  {
+    std::ofstream f(dir_ / "suite.yaml");
+    f << "name: smoke\nscenarios:\n"
+      << "  - {name: default, scenario: " << scenarios << "default.yaml, role: tune, tune_seeds: {first: 21, count: 3},"
+      << " heldout_seeds: [1001, 1002]}\n"
+      << "  - {name: car, scenario: " << scenarios << "car_asphalt_quadrotor_10m.yaml, role: report, seeds: {first: 1001, count: 5}}\n"
+      << "  - {name: broken, scenario: broken.yaml, role: report, seeds: [7]}\n";
+  }
+  RunResult r = run("sim --suite suite.yaml --tracker truth --no-render --duration 2 --seeds-per-scenario 2 --output o -q");
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_CONTAINS(r.err, "1 of 7 suite runs failed");
+  EXPECT_CONTAINS(r.out, "| default | tune | tune | 21-22 | 2 | 0 |");
+  EXPECT_CONTAINS(r.out, "| default | tune | held-out | 1001-1002 | 2 | 0 |");
+  EXPECT_CONTAINS(r.out, "| car | report | report | 1001-1002 | 2 | 0 |");
+  EXPECT_CONTAINS(r.out, "| broken | report | report | 7 | 1 | 1 |");
+  EXPECT_CONTAINS(r.out, "blimp");
+  const std::string csv = read_text(dir_ / "o" / "suite.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 4 + 4);  // header, 4 rows, 4 roll-ups
+  EXPECT_CONTAINS(csv, "rollup,all never tuned,");
+  const auto j = json("o/suite.json");
+  ASSERT_EQ(j["rows"].size(), 4u);
+  EXPECT_EQ(j["runs"].size(), 7u);
+  EXPECT_EQ(j["rows"][0]["runs"], 2);
+  EXPECT_GE(j["rows"][2]["in_view_mean"].get<double>(), 0.9);  // the truth tracker keeps the car in view
+  EXPECT_EQ(j["rows"][3]["failed_runs"], 1);
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / "suite.md"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / "suite.png"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "o" / "runs" / "car" / "report_seed_1002" / "frames.csv"));
+  // --suite-filter selects entries by name.
+  r = run("sim --suite suite.yaml --suite-filter '^car$' --tracker truth --no-render --duration 1 --seeds-per-scenario 1 --output f -q");
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(read_text(dir_ / "f" / "suite.json").find("\"default\""), std::string::npos);
+}
+
+TEST_F(SimCli, ABadSuiteManifestNamesTheFileAndKey) {
+  {
+    std::ofstream f(dir_ / "bad_suite.yaml");
+    f << "scenarios:\n  - {name: a, scenario: " SKYTRACK_SOURCE_DIR "/modules/sim/scenarios/default.yaml, role: tune,"
+         " tune_seeds: [1, 2], heldout_seed: [3]}\n";
+  }
+  RunResult r = run("sim --suite bad_suite.yaml --output o");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_CONTAINS(r.err, "bad_suite.yaml");
+  EXPECT_CONTAINS(r.err, "scenarios[0].heldout_seed");
+  r = run("sim --suite bad_suite.yaml --seed 3 --output o");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_CONTAINS(r.err, "--seed");
+  r = run("sim --suite-filter x --output o");  // needs --suite
+  EXPECT_NE(r.rc, 0);
+}
+
 TEST_F(SimCli, DistanceErrorMapIsWritten) {
   const RunResult r = run("sim --distance-error-map --map-samples 20 --no-plots --output o");
   ASSERT_EQ(r.rc, 0) << r.err;

@@ -5,8 +5,9 @@ skytrack_add_module(NAME closed_loop
     src/closed_loop.cpp
     src/lockstep.cpp
     src/report.cpp
+    src/suite.cpp
   PUBLIC_DEPS skytrack::pipeline skytrack::onboard skytrack::sim opencv_core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS skytrack::io
+  PRIVATE_DEPS skytrack::io opencv_imgproc opencv_imgcodecs yaml-cpp
 )
 
 skytrack_add_test(NAME closed_loop_metrics_test
@@ -16,3 +17,7 @@ skytrack_add_test(NAME closed_loop_metrics_test
 skytrack_add_test(NAME closed_loop_test
   SOURCES test/closed_loop_test.cpp
   DEPS skytrack::closed_loop skytrack::vision)
+
+skytrack_add_test(NAME closed_loop_suite_test
+  SOURCES test/suite_test.cpp
+  DEPS skytrack::closed_loop yaml-cpp)
