@@ -2,6 +2,7 @@
 #   core <- io, detection <- vision <- tinydrone <- eval
 #   core <- estimation <- control <- sim
 #   vision, estimation, control <- pipeline <- onboard (the runner; io for videos)
+#   core <- mavlink (the MAVLink 2 codec, generated from third_party/mavlink)
 #   onboard, sim <- closed_loop (the simulator adapters) <- apps
 add_subdirectory(core)
 add_subdirectory(io)
@@ -14,3 +15,4 @@ add_subdirectory(control)
 add_subdirectory(sim)
 add_subdirectory(pipeline)
 add_subdirectory(onboard)
+add_subdirectory(mavlink)

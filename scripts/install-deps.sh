@@ -9,7 +9,8 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libboost-math-dev                             # chi-square and gamma functions of the consistency checks
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-matplotlib                    # success/precision plots
+  python3 python3-matplotlib                    # success/precision plots; python3 also runs the MAVLink generator
+  libsodium-dev                                 # MAVLink 2 message signing (SHA-256)
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # simulator: headless OpenGL on EGL (Mesa llvmpipe)
 )
 

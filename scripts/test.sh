@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
+scripts/install-peers.sh
 scripts/build.sh
 ctest --preset release
 start=$(date +%s)
