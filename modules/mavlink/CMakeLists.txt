@@ -24,12 +24,12 @@ add_custom_command(
   VERBATIM)
 
 skytrack_add_module(NAME mavlink
-  SOURCES src/codec.cpp src/fields_json.cpp ${MAVLINK_GEN_SOURCES}
+  SOURCES src/codec.cpp src/fields_json.cpp src/transport.cpp ${MAVLINK_GEN_SOURCES}
   PUBLIC_DEPS skytrack::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::SODIUM
 )
 target_include_directories(skytrack_mavlink PUBLIC ${MAVLINK_GEN_DIR})
 
 skytrack_add_test(NAME mavlink_test
-  SOURCES test/codec_test.cpp test/peer_test.cpp
+  SOURCES test/codec_test.cpp test/transport_test.cpp test/peer_test.cpp
   DEPS skytrack::mavlink skytrack::io)

@@ -3,6 +3,7 @@
 // mavlink-mappings 1.0.0's CRC_EXTRA table. Skips, saying why, without Node.js or the installed peers.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,8 @@
 
 #include "skytrack/mavlink/codec.hpp"
 #include "skytrack/mavlink/fields_json.hpp"
+#include "skytrack/mavlink/gen/ardupilotmega.hpp"
+#include "skytrack/mavlink/transport.hpp"
 
 namespace skytrack::mavlink {
 namespace {
@@ -251,6 +254,156 @@ TEST(MavlinkPeer, EveryPacketOfNodeMavlinksCaptureDecodesAsNodeMavlinkDecodesIt)
   RecordProperty("packets", static_cast<int>(frames.size()));
   RecordProperty("fields_compared", fields_compared);
   EXPECT_GT(fields_compared, 20000);
+}
+
+// One message of the exchange: its name, its payload as we pack it, and how it is sent.
+struct Sent {
+  const MessageInfo* info;
+  std::vector<uint8_t> payload;  // untruncated
+  bool is_signed;
+};
+
+template <class M>
+void add(std::vector<Sent>& out, const M& m) {
+  std::vector<uint8_t> payload(M::kMaxLength);
+  m.pack(std::span<uint8_t, M::kMaxLength>(payload.data(), M::kMaxLength));
+  for (bool is_signed : {false, true}) out.push_back({Dialect::common().find(M::kId), payload, is_signed});
+}
+
+// The messages the issue names: what a companion sends an autopilot (and a heartbeat).
+std::vector<Sent> exchange_messages() {
+  std::vector<Sent> out;
+  Heartbeat hb;
+  hb.type = MAV_TYPE_QUADROTOR;
+  hb.autopilot = MAV_AUTOPILOT_PX4;
+  hb.base_mode = MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | MAV_MODE_FLAG_SAFETY_ARMED;
+  hb.custom_mode = 6U << 16;  // PX4 main mode OFFBOARD
+  hb.system_status = MAV_STATE_ACTIVE;
+  hb.mavlink_version = 3;
+  add(out, hb);
+  CommandLong cmd;
+  cmd.command = MAV_CMD_DO_SET_MODE;
+  cmd.param1 = MAV_MODE_FLAG_CUSTOM_MODE_ENABLED;
+  cmd.param2 = 6.0F;
+  cmd.target_system = 1;
+  cmd.target_component = 1;
+  add(out, cmd);
+  SetPositionTargetLocalNed sp;
+  sp.time_boot_ms = 123456;
+  sp.coordinate_frame = MAV_FRAME_LOCAL_NED;
+  sp.type_mask = 0x05C7;  // velocity and yaw rate only
+  sp.vx = 1.5F;
+  sp.vy = -0.25F;
+  sp.vz = 0.1F;
+  sp.yaw_rate = 0.3F;
+  sp.target_system = 1;
+  sp.target_component = 1;
+  add(out, sp);
+  GimbalManagerSetPitchyaw g;
+  g.target_system = 1;
+  g.target_component = 1;
+  g.pitch = -0.7F;
+  g.yaw = 0.2F;
+  g.pitch_rate = 0.05F;
+  g.yaw_rate = -0.1F;
+  add(out, g);
+  FollowTarget ft;
+  ft.timestamp = 987654321;
+  ft.est_capabilities = 3;
+  ft.lat = 473977420;
+  ft.lon = 85455940;
+  ft.alt = 488.5F;
+  ft.vel = {1.25F, -0.5F, 0.0F};
+  ft.acc = {0.0F, 0.125F, 0.0F};
+  ft.attitude_q = {1.0F, 0.0F, 0.0F, 0.0F};
+  ft.rates = {0.0F, 0.0F, 0.25F};
+  ft.position_cov = {0.5F, 0.5F, 1.0F};
+  ft.custom_state = 7;
+  add(out, ft);
+  return out;
+}
+
+TEST(MavlinkPeer, NodeMavlinkAndWeUnderstandEachOtherOverUdpSignedAndUnsigned) {
+  SKIP_WITHOUT_PEERS();
+  const std::string passphrase = "skytrack peer test";
+  const SigningKey key = SigningKey::from_passphrase(passphrase);
+  const auto sent = exchange_messages();
+
+  auto link = open_transport("udp://127.0.0.1:0");
+  ASSERT_TRUE(link.ok()) << link.error().describe();
+  Transport& udp = **link;
+
+  // The spec node-mavlink sends from: the same messages, by field name.
+  nlohmann::json spec = nlohmann::json::array();
+  for (const Sent& m : sent)
+    spec.push_back({{"name", m.info->name}, {"signed", m.is_signed}, {"sysid", 1}, {"compid", 1},
+                    {"fields", nlohmann::json::parse(fields_json(*m.info, m.payload).dump())}});
+  const fs::path spec_path = fs::temp_directory_path() / ("skytrack_mavlink_spec_" + std::to_string(::getpid()) + ".json");
+  std::ofstream(spec_path) << spec.dump();
+
+  const std::string cmd = "cd '" + kPeerDir.string() + "' && timeout 20 node udp_peer.cjs " + std::to_string(udp.local_port()) +
+                          " '" + passphrase + "' '" + spec_path.string() + "'";
+  FILE* node = popen(cmd.c_str(), "r");
+  ASSERT_NE(node, nullptr);
+  auto read_line = [&]() -> std::string {
+    char buf[65536];
+    return fgets(buf, sizeof buf, node) != nullptr ? std::string(buf) : std::string();
+  };
+  const std::string first = read_line();
+  ASSERT_FALSE(first.empty()) << "udp_peer.cjs printed nothing";
+  ASSERT_TRUE(nlohmann::json::parse(first).contains("port")) << first;
+
+  // node-mavlink -> us: every message, each signature good.
+  Parser parser(Dialect::common(), ParserOptions{key, true, true});
+  std::vector<Frame> frames;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (frames.size() < sent.size() && std::chrono::steady_clock::now() < deadline) {
+    auto bytes = udp.receive(std::chrono::milliseconds(200));
+    ASSERT_TRUE(bytes.ok()) << bytes.error().describe();
+    parser.feed(*bytes, frames);
+    parser.flush(frames);
+  }
+  ASSERT_EQ(frames.size(), sent.size()) << "received " << frames.size() << " of node-mavlink's packets";
+  EXPECT_EQ(parser.stats().bad_signature, 0U);
+  for (std::size_t k = 0; k < sent.size(); ++k) {
+    EXPECT_EQ(frames[k].msgid, sent[k].info->id) << k;
+    EXPECT_EQ(frames[k].signature.has_value(), sent[k].is_signed) << sent[k].info->name;
+    EXPECT_EQ(fields_json(*frames[k].info, frames[k].payload), fields_json(*sent[k].info, sent[k].payload))
+        << sent[k].info->name << (sent[k].is_signed ? " signed" : "");
+  }
+
+  // us -> node-mavlink: the same messages from our encoder (replies go to node's socket).
+  Encoder plain(1, 191);
+  Encoder signer(1, 191);
+  signer.enable_signing(key, 7);
+  signer.set_clock_unix_us(static_cast<uint64_t>(
+      std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count()));
+  for (const Sent& m : sent) {
+    Encoder& enc = m.is_signed ? signer : plain;
+    const auto status = udp.send(enc.encode_payload(m.info->id, m.info->crc_extra, m.payload));
+    ASSERT_TRUE(status.ok()) << status.error().describe();
+  }
+  std::vector<nlohmann::json> decoded;
+  for (std::string line = read_line(); !line.empty(); line = read_line()) {
+    auto j = nlohmann::json::parse(line);
+    if (j.contains("done")) break;
+    decoded.push_back(std::move(j));
+  }
+  pclose(node);
+  fs::remove(spec_path);
+  ASSERT_EQ(decoded.size(), sent.size()) << "node-mavlink decoded " << decoded.size() << " of our packets";
+  for (std::size_t k = 0; k < sent.size(); ++k) {
+    const auto& d = decoded[k];
+    EXPECT_EQ(d["name"], sent[k].info->name) << k;
+    EXPECT_EQ(d["sysid"], 1);
+    EXPECT_EQ(d["compid"], 191);
+    EXPECT_EQ(d["signed"].get<bool>(), sent[k].is_signed) << sent[k].info->name;
+    if (sent[k].is_signed) EXPECT_TRUE(d["signature_ok"].get<bool>()) << sent[k].info->name << ": node-mavlink rejects our signature";
+    const auto mine = fields_json(*sent[k].info, sent[k].payload);
+    for (const auto& [name, value] : d["fields"].items())
+      EXPECT_TRUE(same_value(value, mine[name])) << sent[k].info->name << "." << name << ": node-mavlink " << value.dump()
+                                                 << ", ours " << mine[name].dump();
+  }
 }
 
 }  // namespace
