@@ -33,3 +33,7 @@ target_include_directories(skytrack_mavlink PUBLIC ${MAVLINK_GEN_DIR})
 skytrack_add_test(NAME mavlink_test
   SOURCES test/codec_test.cpp test/transport_test.cpp test/peer_test.cpp
   DEPS skytrack::mavlink skytrack::io)
+
+skytrack_add_benchmark(NAME mavlink_bench
+  SOURCES bench/mavlink_bench.cpp
+  DEPS skytrack::mavlink)
