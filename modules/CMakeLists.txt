@@ -3,6 +3,7 @@
 #   core <- estimation <- control <- sim
 #   vision, estimation, control <- pipeline <- onboard (the runner; io for videos)
 #   core <- mavlink (the MAVLink 2 codec, generated from third_party/mavlink)
+#   onboard, mavlink <- autopilot (PX4/ArduPilot as a VehicleLink)
 #   onboard, sim <- closed_loop (the simulator adapters) <- apps
 add_subdirectory(core)
 add_subdirectory(io)
@@ -16,3 +17,4 @@ add_subdirectory(sim)
 add_subdirectory(pipeline)
 add_subdirectory(onboard)
 add_subdirectory(mavlink)
+add_subdirectory(autopilot)
