@@ -8,6 +8,8 @@ option(SKYTRACK_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" O
 # Only the portable (plain C++) versions of the vector loops: no x86 intrinsics, no target attributes, so
 # the code compiles for generic x86-64 and for aarch64 (skytrack/core/simd.hpp; the `portable` preset).
 option(SKYTRACK_PORTABLE "Build only the portable vector paths (no intrinsics or target attributes)" OFF)
+# libFuzzer targets (fuzz/, the `fuzz` preset: clang with -fsanitize=fuzzer-no-link,address,undefined).
+option(SKYTRACK_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SkytrackModule)
@@ -35,3 +37,6 @@ set(SKYTRACK_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(modules)
 add_subdirectory(apps)
+if(SKYTRACK_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -44,3 +44,15 @@ function(skytrack_add_benchmark)
   target_compile_definitions(${B_NAME} PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
   skytrack_target_defaults(${B_NAME})
 endfunction()
+
+# skytrack_add_fuzzer(NAME name SOURCES ... DEPS ...): a libFuzzer executable fuzz_<name> with its seed
+# corpus in fuzz/<name>_corpus (scripts/fuzz.sh runs it). Adding a target is this call and one source.
+function(skytrack_add_fuzzer)
+  cmake_parse_arguments(F "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(fuzz_${F_NAME} ${F_SOURCES})
+  target_link_libraries(fuzz_${F_NAME} PRIVATE ${F_DEPS})
+  target_link_options(fuzz_${F_NAME} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(fuzz_${F_NAME} PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
+  skytrack_target_defaults(fuzz_${F_NAME})
+  set_property(GLOBAL APPEND PROPERTY SKYTRACK_FUZZERS fuzz_${F_NAME})
+endfunction()

@@ -37,8 +37,17 @@ bool host_supports([[maybe_unused]] Isa isa) {
   switch (isa) {
     case Isa::kPortable: return true;
     case Isa::kSse2: return true;  // part of x86-64
+#if defined(__clang__)
+    // clang 14 knows no level names here: the features that make up x86-64-v3 and -v4's vector part.
+    case Isa::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2");
+    case Isa::kAvx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+#else
     case Isa::kAvx2: return __builtin_cpu_supports("x86-64-v3");
     case Isa::kAvx512: return __builtin_cpu_supports("x86-64-v4");
+#endif
   }
   return false;
 #else
