@@ -2,5 +2,17 @@
 # them; each has a small seed corpus of real inputs in <name>_corpus/.
 skytrack_add_fuzzer(NAME mavlink_parser SOURCES mavlink_parser_fuzz.cpp DEPS skytrack::mavlink)
 
+# The parsers alone, compiled with the target rather than through their whole modules, so that the
+# fuzz build does not compile the trackers and the renderer with clang and ASan.
+skytrack_add_fuzzer(NAME ground_truth
+  SOURCES ground_truth_fuzz.cpp ${PROJECT_SOURCE_DIR}/modules/eval/src/ground_truth.cpp
+  DEPS skytrack::core opencv_core nlohmann_json::nlohmann_json)
+target_include_directories(fuzz_ground_truth PRIVATE ${PROJECT_SOURCE_DIR}/modules/eval/include)
+
+skytrack_add_fuzzer(NAME scenario_yaml
+  SOURCES scenario_yaml_fuzz.cpp ${PROJECT_SOURCE_DIR}/modules/sim/src/scenario.cpp
+  DEPS skytrack::core yaml-cpp)
+target_include_directories(fuzz_scenario_yaml PRIVATE ${PROJECT_SOURCE_DIR}/modules/sim/include)
+
 get_property(fuzzers GLOBAL PROPERTY SKYTRACK_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${fuzzers})

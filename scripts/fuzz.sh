@@ -9,9 +9,10 @@ cd "$(dirname "$0")/.."
 target=${1:-all}
 seconds=${2:-20}
 command -v clang++-14 >/dev/null || { echo "fuzz: clang++-14 missing (scripts/install-deps.sh installs it)" >&2; exit 1; }
-cmake --preset fuzz -DCMAKE_CXX_COMPILER_LAUNCHER="$(command -v ccache || true)" > build-fuzz-configure.log 2>&1 ||
-  { cat build-fuzz-configure.log >&2; exit 1; }
-rm -f build-fuzz-configure.log
+mkdir -p build
+cmake --preset fuzz -DCMAKE_CXX_COMPILER_LAUNCHER="$(command -v ccache || true)" > build/fuzz-configure.log 2>&1 ||
+  { cat build/fuzz-configure.log >&2; exit 1; }
+rm -f build/fuzz-configure.log
 cmake --build --preset fuzz
 names=()
 for corpus in fuzz/*_corpus; do

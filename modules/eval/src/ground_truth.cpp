@@ -138,6 +138,9 @@ Result<GroundTruth> parse_antiuav_json(std::string_view text, const std::string&
     const std::size_t byte = std::min<std::size_t>(e.byte, text.size());
     const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(byte > 0 ? byte - 1 : 0), '\n');
     return make_error(ErrorCode::kParseError, source + " line " + std::to_string(line) + ": JSON syntax error: " + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // A number too large for a double ("2e8888") is an out_of_range, not a parse_error (found by fuzzing).
+    return make_error(ErrorCode::kParseError, source + ": JSON value out of range: " + e.what());
   }
   if (!doc.is_object() || !doc.contains("gt_rect") || !doc["gt_rect"].is_array())
     return make_error(ErrorCode::kParseError, source + ": expected an Anti-UAV label object with a \"gt_rect\" array");

@@ -127,6 +127,11 @@ TEST(AntiUavJson, Errors) {
 
   EXPECT_FALSE(parse_antiuav_json(R"({"res": []})", "x.json").ok());
   EXPECT_FALSE(parse_antiuav_json(R"({"exist": [2], "gt_rect": [[1,2,3,4]]})", "x.json").ok());
+
+  // A number beyond a double's range was an escaping exception (found by fuzz/ground_truth_fuzz.cpp).
+  auto huge = parse_antiuav_json(R"({"gt_rect": [[62, 2888e8888, 15, 10]]})", "IR_label.json");
+  ASSERT_FALSE(huge.ok());
+  EXPECT_NE(huge.error().message.find("out of range"), std::string::npos) << huge.error().message;
 }
 
 TEST(Flags, LasotOneLineAndGot10kOnePerLine) {
