@@ -5,6 +5,7 @@ skytrack_add_module(NAME control
     src/tracking_strategy.cpp
     src/following_controller.cpp
     src/target_follower.cpp
+    src/setpoint_shaper.cpp
   PUBLIC_DEPS skytrack::core skytrack::estimation Eigen3::Eigen
 )
 
@@ -15,4 +16,5 @@ skytrack_add_test(NAME control_test
     test/tracking_strategy_test.cpp
     test/following_controller_test.cpp
     test/target_follower_test.cpp
+    test/setpoint_shaper_test.cpp
   DEPS skytrack::control)

@@ -181,10 +181,12 @@ bool Parser::check_signature(const uint8_t* bytes, std::size_t signed_length, Fr
     ++stats_.bad_signature;
     return false;
   }
-  // A sender's timestamps grow by at least one per frame and link, so an equal one is a replay.
+  // Older than the stream's last accepted timestamp: a replay (the rule of the C library's
+  // mavlink_signature_check; an equal one passes, as senders like node-mavlink 2.3.0 stamp frames of
+  // the same millisecond alike).
   auto [it, first] = last_timestamp_.try_emplace({sig.link_id, frame.sysid, frame.compid}, sig.timestamp_10us);
   uint64_t& last = it->second;
-  if (!first && sig.timestamp_10us <= last) {
+  if (!first && sig.timestamp_10us < last) {
     ++stats_.replayed;
     return false;
   }

@@ -270,7 +270,9 @@ TEST(MavlinkSigning, SignedFramesPassWithTheKeyAndFailWithAnother) {
   EXPECT_TRUE(parse(bad, bytes).empty());
   EXPECT_EQ(bad.stats().bad_signature, 1U);
 
-  // A replayed frame (same timestamp) and a tampered one are refused.
+  // A replayed older frame and a tampered one are refused.
+  const auto newer = enc.encode(Heartbeat{});
+  EXPECT_EQ(parse(good, newer).size(), 1U);
   EXPECT_TRUE(parse(good, bytes).empty());
   EXPECT_EQ(good.stats().replayed, 1U);
   auto tampered = enc.encode(Heartbeat{});

@@ -148,7 +148,7 @@ struct ParserStats {
   uint64_t bad_length = 0;       // a v1 payload shorter than its message's base fields
   uint64_t bad_flags = 0;        // incompatibility flags we do not understand
   uint64_t bad_signature = 0;
-  uint64_t replayed = 0;         // signed, with a timestamp older than the sender's last
+  uint64_t replayed = 0;         // signed, with a timestamp older than the stream's (link, sysid, compid) last
   uint64_t unsigned_rejected = 0;
   uint64_t v1_rejected = 0;
 };
