@@ -7,6 +7,8 @@ skytrack_add_module(NAME eval
     src/report.cpp
     src/track_log.cpp
     src/track_run.cpp
+    src/cross_validation.cpp
+    src/cv_report.cpp
   PUBLIC_DEPS skytrack::core skytrack::vision skytrack::io opencv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS opencv_imgcodecs nlohmann_json::nlohmann_json fmt::fmt
 )

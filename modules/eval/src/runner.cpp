@@ -103,6 +103,12 @@ std::vector<MaybeBox> predictions_of(const std::vector<FrameRecord>& frames, Los
 
 TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::string& tracker, const LoadedSequence& sequence,
                        int init_frame, LostBoxPolicy policy, double fps, const std::function<void(int, double)>& progress) {
+  return run_tracker(registry, tracker, YAML::Node(), sequence, init_frame, policy, fps, progress);
+}
+
+TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::string& tracker, const YAML::Node& params,
+                       const LoadedSequence& sequence, int init_frame, LostBoxPolicy policy, double fps,
+                       const std::function<void(int, double)>& progress) {
   TrackerRun run;
   run.tracker = tracker;
   const int n = static_cast<int>(sequence.frames.size());
@@ -121,7 +127,7 @@ TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::strin
   if (init_frame < 0 || init_frame >= n || !sequence.gt.boxes[static_cast<std::size_t>(init_frame)]) {
     fail_from(0, "no ground-truth box to initialise on");
   } else {
-    auto created = registry.create(tracker);
+    auto created = registry.create(tracker, params);
     if (!created) {
       fail_from(init_frame, "cannot create tracker: " + created.error().message);
     } else {
@@ -238,7 +244,20 @@ Result<BenchResult> run_benchmark(const vision::TrackerRegistry& registry, const
     const SequenceSpec* spec = nullptr;
     const SequenceProblem* problem = nullptr;
   };
+  for (const auto* names : {&options.only_sequences, &options.excluded_sequences}) {
+    std::string unknown;
+    for (const auto& n : *names)
+      if (std::none_of(discovery->sequences.begin(), discovery->sequences.end(), [&](const SequenceSpec& s) { return s.name == n; }) &&
+          std::none_of(discovery->problems.begin(), discovery->problems.end(), [&](const SequenceProblem& p) { return p.name == n; }))
+        unknown += (unknown.empty() ? "'" : ", '") + n + "'";
+    if (!unknown.empty())
+      return make_error(ErrorCode::kNotFound, std::string(names == &options.only_sequences ? "--split" : "--exclude-split") +
+                                                  ": no such sequence under " + dataset_dir + ": " + unknown);
+  }
   const auto keep = [&](const std::string& name) {
+    const auto listed = [&](const std::vector<std::string>& v) { return std::find(v.begin(), v.end(), name) != v.end(); };
+    if (!options.only_sequences.empty() && !listed(options.only_sequences)) return false;
+    if (listed(options.excluded_sequences)) return false;
     return options.sequence_filters.empty() ||
            std::any_of(options.sequence_filters.begin(), options.sequence_filters.end(),
                        [&](const std::string& f) { return name.find(f) != std::string::npos; });

@@ -37,6 +37,11 @@ struct BenchOptions {
   // The frame rate the trackers are told: frame i of a sequence is captured at i / fps s. The
   // datasets record none; 10: UAV123@10fps's, the rate the trackers' defaults were measured at.
   double fps = 10.0;
+  // Exact sequence names (paths under the dataset, as data/splits/*.txt list them): when not empty,
+  // only these are evaluated (`--split`); these are left out (`--exclude-split`). Names that match no
+  // sequence are an error.
+  std::vector<std::string> only_sequences;
+  std::vector<std::string> excluded_sequences;
 };
 
 // What the tracker said about one frame.
@@ -142,6 +147,11 @@ std::vector<MaybeBox> predictions_of(const std::vector<FrameRecord>& frames, Los
 // called every few frames with kTrackerProgress, outside the timed calls.
 TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::string& tracker, const LoadedSequence& sequence,
                        int init_frame, LostBoxPolicy policy, double fps,
+                       const std::function<void(int frame, double running_fps)>& progress = {});
+// The same with the tracker created from a YAML map of its parameters (empty: its defaults), as
+// `skytrack track --tracker-config` does; an error creating it is recorded as the run's error.
+TrackerRun run_tracker(const vision::TrackerRegistry& registry, const std::string& tracker, const YAML::Node& params,
+                       const LoadedSequence& sequence, int init_frame, LostBoxPolicy policy, double fps,
                        const std::function<void(int frame, double running_fps)>& progress = {});
 
 // Overall figures per tracker over the sequences that were read.
