@@ -21,4 +21,5 @@ skytrack_add_test(NAME eval_test
     test/runner_test.cpp
     test/report_test.cpp
     test/track_log_test.cpp
+    test/cross_validation_test.cpp
   DEPS skytrack::eval skytrack::io opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
