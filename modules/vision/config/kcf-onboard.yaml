@@ -8,6 +8,9 @@ description: >-
   drift after partial occlusions, confirms a re-detection over 3 frames and searches twice as far,
   and runs its scale filter and motion detector at 15 Hz; below kcf on the real sequences
   (docs/BENCHMARKS.md)
+# Provenance: every value below was chosen on the default closed-loop scenario's tuning seeds 1-20
+# (issue 3: 0ec3eef, cedf1d7, 2055cda; the motion detector's and the intervals in issue 3's speed work)
+# and checked on shared-15 (docs/TUNING.md).
 params:
   # Partial occlusions by trees leave the filter half on the occluder: the colours say where the target is.
   colour_recentre_weight: 0.15

@@ -81,8 +81,8 @@ struct PipelineParams {
   double lost_gimbal_gain_1_s = 3.0;  // pointing gain towards the prediction; (rad/s)/rad (ours)
   bool hover_when_lost = true;        // seed 000 III-B; false: keep following the prediction for lost_predict_max_s
   bool hint_tracker = true;           // give the tracker the predicted position (while lost) and size (always) in each frame (ours)
-  double redetect_gate_sigma = 1.5;   // while lost, the position hint's radius: the prediction's ellipse at this many sigma, projected (0: none); ours, tuned
-  double redetect_gate_min_m = 1.5;   // ... widened to at least this on the ground; m (ours)
+  double redetect_gate_sigma = 1.5;   // while lost, the position hint's radius: the prediction's ellipse at this many sigma, projected (0: none); ours; tuned on: loop seed 10 of seeds 1-20, issue 3 (8e621c5)
+  double redetect_gate_min_m = 1.5;   // ... widened to at least this on the ground; m (ours); chosen on: loop seeds 1-20, issue 3 (8e621c5)
   template <class V>
   void visit(V& v) {
     v.section("geolocation", geolocation);

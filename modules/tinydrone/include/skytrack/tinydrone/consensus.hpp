@@ -26,7 +26,7 @@
 namespace skytrack::tinydrone {
 
 struct ConsensusParams {
-  double alpha = 1.5;                // eq. 14 threshold factor; the value tuned for tinydrone on the drone sequences
+  double alpha = 1.5;                // eq. 14 threshold factor; tinydrone's value, tuned on: drones-7 of shared-15, issue 4 (c6be967)
   int max_mistracking_frames = 15;   // consecutive mistracking decisions that declare the target lost (as tinydrone)
   bool mutual_agreement = true;      // rule 2 above (ablation switch): two agreeing trackers outvote the prediction
 

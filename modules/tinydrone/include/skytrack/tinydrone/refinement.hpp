@@ -10,7 +10,7 @@
 namespace skytrack::tinydrone {
 
 struct RefinementParams {
-  double alpha = 1.5;                // eq. 14: threshold = alpha * diagonal of B_P; seed 004 gives no value: tuned on the 7 drone sequences (0.5-1 loses a jerking camera)
+  double alpha = 1.5;                // eq. 14: threshold = alpha * diagonal of B_P; seed 004 gives no value (0.5-1 loses a jerking camera); tuned on: drones-7 of shared-15, issue 4 (c6be967)
   int max_mistracking_frames = 15;   // consecutive mistracking decisions (rules 3 and 4) that order a full re-initialisation; seed 004 gives no value (0.5 s at 30 fps: a 10-frame dropout is carried)
 
   template <class V>

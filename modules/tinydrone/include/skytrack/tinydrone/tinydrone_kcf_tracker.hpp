@@ -55,9 +55,9 @@ struct TinyDroneKcfParams {
   bool use_histogram = true;
   bool use_predictor = true;       // without it B_P is the last output
   bool reinit_kcf = true;          // a confident KCF outvoted by optical flow + histogram + trajectory restarts where they are
-  int kcf_dissent_frames = 5;      // ... after this many frames in a row
+  int kcf_dissent_frames = 5;      // ... after this many frames in a row; chosen on: shared-15, issue 4 (c6be967)
   bool kcf_size = true;            // the output takes KCF's (DSST) size when KCF gives it; else the size stays the initial one
-  int max_kcf_lost_frames = 5;     // frames in a row KCF may report lost while the others bridge (its false alarms), then the target is lost; tuned on the 15 sequences
+  int max_kcf_lost_frames = 5;     // frames in a row KCF may report lost while the others bridge (its false alarms), then the target is lost; tuned on: shared-15, issue 4 (2534bcb)
   double lost_search_growth = 0.2; // while lost, the histogram search region grows by this times its size per frame; implementation choice
   double lost_search_max_factor = 8.0;  // ... up to this times its tracking size
 

@@ -11,6 +11,10 @@
 
 namespace skytrack::vision {
 
+// Provenance of the tuned defaults ("tuned on:" / "chosen on:", the data that chose the value, the
+// issue and commit): shared-15 = all 15 sequences of ../shared/datasets; drones-7 = their 7 drone
+// sequences; loop seeds 1-20 = the default closed-loop scenario's tuning seeds. The table with the
+// data each is reported on: docs/TUNING.md. Values from a paper name the paper instead.
 struct KcfParams {
   // Translation filter: Henriques et al. TPAMI 2015, sec. 7 ("HOG" column of their parameters).
   double padding = 1.5;              // window = (1 + padding) x target size; TPAMI 2015 sec. 7
@@ -28,16 +32,16 @@ struct KcfParams {
   int hog_orientations = 9;          // fHOG orientations (31 channels); Felzenszwalb TPAMI 2010
   bool grey_hog = true;              // fHOG of the grey image, as the KCF authors' code does (colour: max-gradient channel)
   bool colour_features = true;       // add per-cell Lab colour (grey frames: intensity) to fHOG; skytrack
-  double colour_weight = 2.0;        // scale of the colour channels against fHOG's; skytrack, tuned
-  double window_sigma_factor = 0.5;  // > 0: cosine window times a Gaussian of this x target size; 0: cosine only; tuned
-  int template_size_px = 96;         // sqrt of the window's area once resampled, template pixels; skytrack
-  int min_template_cells = 6;        // each template side spans at least this many cells; skytrack
+  double colour_weight = 2.0;        // scale of the colour channels against fHOG's; skytrack; tuned on: shared-15, issue 2 (36ec3e7)
+  double window_sigma_factor = 0.5;  // > 0: cosine window times a Gaussian of this x target size; 0: cosine only; tuned on: shared-15, issue 2 (fc02ebe)
+  int template_size_px = 96;         // sqrt of the window's area once resampled, template pixels; skytrack; chosen on: shared-15, issue 2 (fc02ebe)
+  int min_template_cells = 6;        // each template side spans at least this many cells; skytrack; chosen on: shared-15, issue 2 (fc02ebe)
 
   // Translation search while tracking.
   bool velocity_prediction = true;   // also search where the target's smoothed image velocity puts it; skytrack
-  double velocity_smoothing = 0.5;   // exponential smoothing weight of the newest displacement
+  double velocity_smoothing = 0.5;   // exponential smoothing weight of the newest displacement; chosen on: shared-15, issue 2 (fc02ebe)
   bool local_search = true;          // an uncertain peak also searches the 8 windows one step around; skytrack
-  double local_search_step_factor = 0.75;  // their spacing, in target sizes
+  double local_search_step_factor = 0.75;  // their spacing, in target sizes; chosen on: shared-15, issue 2 (fc02ebe)
 
   // Scale: DSST 1-D scale filter (Danelljan et al. TPAMI 2017).
   bool scale_adaptation = true;      // estimate the target's scale every frame; skytrack (the paper has none)
@@ -50,34 +54,35 @@ struct KcfParams {
   // of a percent a frame at 30 fps, and the filter was 0.9 ms of a 2.7 ms tracked frame. 0: every
   // frame (DSST; kcf); kcf-onboard: 1/15 s, every second frame at 30 Hz, every frame at 10 fps
   // (uav123_10fps, where every frame counts). skytrack
+  // Provenance: 0 chosen on shared-15 (person9, wakeboard3), issue 3.
   double scale_interval_s = 0.0;
-  double scale_hint_max_ratio = 1.3; // a scale hint bounds the scale to [hint / this, hint x this]; skytrack
-  double scale_hint_weight = 0.1;    // ... and pulls it this share of the way (in log scale) each frame
+  double scale_hint_max_ratio = 1.3; // a scale hint bounds the scale to [hint / this, hint x this]; skytrack; chosen on: loop seeds 1-20, issue 3 (0ec3eef)
+  double scale_hint_weight = 0.1;    // ... and pulls it this share of the way (in log scale) each frame; chosen on: loop seeds 1-20, issue 3 (0ec3eef)
 
   // Loss detection: seed 000 sec. III-B.
   double loss_threshold = 0.17;      // response peak under which the target is lost; seed 000 III-B
-  double relative_loss_factor = 0.4; // also lost when the peak falls under this x its running average (sudden occlusion); skytrack
+  double relative_loss_factor = 0.4; // also lost when the peak falls under this x its running average (sudden occlusion); skytrack; chosen on: shared-15, issue 2 (fc02ebe)
   double peak_average_rate = 0.1;    // update rate of that running average of the peak
-  double uncertain_threshold = 0.25; // peak under which the status is uncertain: no scale or colour update, local search
-  double uncertain_learning_factor = 1.0;  // interp_factor is multiplied by this while uncertain (0: frozen); tuned
+  double uncertain_threshold = 0.25; // peak under which the status is uncertain: no scale or colour update, local search; chosen on: shared-15, issue 2 (fc02ebe)
+  double uncertain_learning_factor = 1.0;  // interp_factor is multiplied by this while uncertain (0: frozen); tuned on: shared-15, issue 2 (fc02ebe)
   double min_visible_fraction = 0.2; // a target box less visible than this in the image is lost
   int psr_exclusion_cells = 2;       // PSR side lobe excludes this many cells around the peak (Bolme et al. CVPR 2010)
 
   // Re-detection while lost: seed 000 sec. III-B.
   bool redetection = true;           // run the re-detection while lost (else stay lost)
   double redetect_threshold = 0.17;  // a candidate's response peak must reach this to re-acquire; seed 000 III-B
-  double redetect_relative_factor = 0.5;  // ... and this x the running average peak before the loss; skytrack
-  double redetect_colour_factor = 0.8;  // ... and its colour score (colour_model.hpp) this x the tracked average (0: off)
+  double redetect_relative_factor = 0.5;  // ... and this x the running average peak before the loss; skytrack; chosen on: shared-15, issue 2 (fc02ebe)
+  double redetect_colour_factor = 0.8;  // ... and its colour score (colour_model.hpp) this x the tracked average (0: off); tuned on: shared-15, issue 2 (36ec3e7)
   double colour_model_rate = 0.02;   // learning rate of that colour model while tracking
-  double redetect_min_psr = 10.0;    // ... and its peak-to-sidelobe ratio this: chance matches on clutter have flat responses; tuned
-  double occlusion_evidence_factor = 0.3;  // lost when the colour evidence stays under this x its running average (0: off); skytrack
-  int occlusion_frames = 3;          // ... for this many frames in a row (consecutive observations, hence frames)
-  double occlusion_hold_factor = 0.6;  // under this x the average nothing learns and the status is uncertain; skytrack
-  double min_colour_evidence = 0.15; // the colour checks run only while the average evidence reaches this; skytrack
-  double occlusion_peak_factor = 0.85;  // ... and act only while the response peak is under this x its running average (1: always)
+  double redetect_min_psr = 10.0;    // ... and its peak-to-sidelobe ratio this: chance matches on clutter have flat responses; tuned on: shared-15, issue 2 (33879fe)
+  double occlusion_evidence_factor = 0.3;  // lost when the colour evidence stays under this x its running average (0: off); skytrack; tuned on: loop seeds 1-20 + shared-15, issue 3 (0ec3eef)
+  int occlusion_frames = 3;          // ... for this many frames in a row (consecutive observations, hence frames); tuned on: loop seeds 1-20 + shared-15, issue 3 (0ec3eef)
+  double occlusion_hold_factor = 0.6;  // under this x the average nothing learns and the status is uncertain; skytrack; tuned on: loop seeds 1-20 + shared-15, issue 3 (0ec3eef)
+  double min_colour_evidence = 0.15; // the colour checks run only while the average evidence reaches this; skytrack; tuned on: loop seeds 1-20 + shared-15, issue 3 (0ec3eef)
+  double occlusion_peak_factor = 0.85;  // ... and act only while the response peak is under this x its running average (1: always); tuned on: shared-15 (dtb70/Surfing06, uav123/wakeboard3), issue 3 (0ec3eef)
   bool keep_reference_peak = false;  // that average survives a re-detection (else it restarts at the candidate's peak); skytrack
-  double redetect_evidence_factor = 0.25; // re-detection candidates need this x the average evidence (when the checks run)
-  double redetect_evidence_pass = 1.0; // ... and with this x the average they pass the histogram check (redetect_colour_factor) too (0: never)
+  double redetect_evidence_factor = 0.25; // re-detection candidates need this x the average evidence (when the checks run); tuned on: loop seeds 1-20 + shared-15, issue 3 (0ec3eef)
+  double redetect_evidence_pass = 1.0; // ... and with this x the average they pass the histogram check (redetect_colour_factor) too (0: never); tuned on: loop seeds 1-20 + shared-15, issue 3 (0ec3eef)
   double colour_evidence_rate = 0.02;  // learning rate of the evidence model (target and surroundings) while tracking
   double evidence_average_rate = 0.1;  // update rate of the evidence's running average
   double colour_recentre_weight = 0.0; // while the colour checks run, move the found centre this share towards the evidence centroid (0: off); skytrack
@@ -93,6 +98,7 @@ struct KcfParams {
   // the loss on (a target back from a short occlusion has its old size, and other sizes only add
   // chances for a false re-detection). With a scale hint only the hinted size is scored. Levels 0:
   // the last size only (seed 000). skytrack
+  // Provenance: chosen on loop seed 10 of seeds 1-20 and checked on shared-15, issue 3 (cedf1d7).
   int redetect_scale_levels = 2;
   double redetect_scale_ratio = 1.35;
   int redetect_scale_after_frames = 30;  // a count of re-detection attempts (one size each), hence frames
@@ -101,6 +107,7 @@ struct KcfParams {
   // the camera), as a radar tracker confirms a new track; a chance match on clutter while the target is
   // hidden rarely passes twice in a row at one place. 1: the first passing candidate (seed 000; kcf,
   // whose 10 fps benchmark sequences lose more to the delay than they gain); kcf-onboard: 3. skytrack
+  // Provenance: 1 and kcf-onboard's 3 chosen on shared-15 (person9) and loop seeds 1-20, issue 3 (2055cda).
   int redetect_confirm_frames = 1;
   double redetect_confirm_radius_factor = 0.5;
   // While lost, the moving-object detector runs at least every redetect_motion_interval_s: on the
@@ -111,6 +118,7 @@ struct KcfParams {
   // kcf-onboard: 1/15 s, every second frame at 30 Hz, where a target's motion over two frames also
   // stands out better from the noise, and every frame at 10 fps, where skipping cost person9 and
   // wakeboard3 0.26 AUC each. skytrack
+  // Provenance: 0 chosen on shared-15 (person9, wakeboard3), issue 3.
   double redetect_motion_interval_s = 0.0;
   detection::MotionDetectorParams motion;  // the moving-object detector (section "motion")
 
