@@ -20,3 +20,9 @@ skytrack_add_test(NAME skytrack_sim_cli_test
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(skytrack_sim_cli_test PRIVATE SKYTRACK_BIN="$<TARGET_FILE:skytrack>")
 add_dependencies(skytrack_sim_cli_test skytrack)
+
+skytrack_add_test(NAME skytrack_bench_cli_test
+  SOURCES bench_cli_test.cpp
+  DEPS opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
+target_compile_definitions(skytrack_bench_cli_test PRIVATE SKYTRACK_BIN="$<TARGET_FILE:skytrack>")
+add_dependencies(skytrack_bench_cli_test skytrack)
