@@ -1,6 +1,7 @@
 // The cross-validation report of `skytrack bench --cv`: cv.md, cv.json, cv.csv, cv_scores.csv, cv.png.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -85,7 +86,7 @@ std::string markdown(const CvRun& run, const CvReportContext& ctx, bool plotted,
   for (const auto& t : cv.trackers) {
     const std::string params = t.all_chosen < 0 ? "-" : config_of(run, t.all_chosen).label;
     md += "| " + tracker_title(run, t) + " | " + f3(t.all_auc) + " | " + params + " | " + f3(t.cv_auc_sequences) + " | " +
-          f3(t.cv_auc_folds) + " | " + (t.cv_auc_sequences ? fmt::format("{:+.3f}", t.all_auc - *t.cv_auc_sequences) : "-") + " |";
+          f3(t.cv_auc_folds) + " | " + (t.cv_auc_sequences ? fmt::format("{:+.3f}", std::abs(t.all_auc - *t.cv_auc_sequences) < 5e-4 ? 0.0 : t.all_auc - *t.cv_auc_sequences) : "-") + " |";
     if (!cv.holdout.empty()) md += " " + f3(t.holdout_auc) + " |";
     md += "\n";
   }
