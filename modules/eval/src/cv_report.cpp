@@ -95,7 +95,8 @@ std::string markdown(const CvRun& run, const CvReportContext& ctx, bool plotted,
         "the same point on the held-out group.\n";
   for (const auto& t : cv.trackers) {
     md += "\n### " + tracker_title(run, t) + "\n\n";
-    md += "| held-out group | sequences | chosen parameters | training AUC (tuned) | held-out AUC |\n";
+    md += t.grid >= 0 ? "| held-out group | sequences | chosen parameters | training AUC (tuned) | held-out AUC |\n"
+                      : "| held-out group | sequences | parameters | AUC on the other groups | AUC on this group |\n";
     md += "| --- | --- | --- | ---: | ---: |\n";
     for (const auto& f : t.folds)
       md += "| " + f.group + " | " + join(f.held_out, ", ") + " | " + (f.chosen < 0 ? "-" : config_of(run, f.chosen).label) + " | " +
