@@ -73,6 +73,15 @@ TEST(Params, UnknownKeyAndWrongTypeAndBadChoice) {
   EXPECT_NE(m.find("'medium' is not one of: fast, slow"), std::string::npos) << m;
 }
 
+TEST(Params, AKeyThatIsAListOrAMapIsAnErrorNotAnException) {
+  // yaml-cpp throws converting such a key to a string; found by fuzz/scenario_yaml_fuzz.cpp.
+  auto p = load_params<Demo>(YAML::Load("{[a, b]: 1, inner: {{x: 1}: 2}}"), "cfg.yaml");
+  ASSERT_FALSE(p.ok());
+  const auto& m = p.error().message;
+  EXPECT_NE(m.find("a key at the top level is a list or a map"), std::string::npos) << m;
+  EXPECT_NE(m.find("a key under 'inner' is a list or a map"), std::string::npos) << m;
+}
+
 TEST(Params, DumpRoundTrips) {
   Demo d;
   d.threshold = 0.42;

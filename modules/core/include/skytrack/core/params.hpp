@@ -171,6 +171,13 @@ class ParamReader {
   void finish() {
     if (!node_ || !node_.IsMap()) return;
     for (const auto& kv : node_) {
+      // A key that is a list or a map ("[a, b]: 1") has no name: say so rather than throw (found by
+      // fuzz/scenario_yaml_fuzz.cpp).
+      if (!kv.first.IsScalar()) {
+        errors_.push_back(source_ + ": a key " + (prefix_.empty() ? std::string("at the top level") : "under '" + prefix_ + "'") +
+                          " is a list or a map, not a parameter name");
+        continue;
+      }
       const std::string k = kv.first.as<std::string>();
       if (!seen_.count(k)) {
         std::string known;
