@@ -23,7 +23,12 @@ skytrack_add_test(NAME tinydrone_test
     test/tinydrone_tracker_test.cpp
     test/consensus_test.cpp
     test/tinydrone_kcf_tracker_test.cpp
+    test/small_target_test.cpp
   DEPS skytrack::tinydrone opencv_imgproc)
+if(TARGET tinydrone_test)
+  # The small-target scene of issue 18 item 7 is shared with the vision tests.
+  target_include_directories(tinydrone_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../vision/test)
+endif()
 
 skytrack_add_benchmark(NAME tinydrone_bench
   SOURCES bench/tinydrone_bench.cpp test/synthetic_sequence.cpp

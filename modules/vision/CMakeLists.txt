@@ -61,4 +61,5 @@ skytrack_add_test(NAME kcf_test
     test/loss_monitor_test.cpp
     test/redetector_test.cpp
     test/kcf_tracker_test.cpp
+    test/small_target_test.cpp
   DEPS skytrack::vision opencv_imgproc opencv_imgcodecs)
