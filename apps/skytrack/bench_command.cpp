@@ -12,6 +12,7 @@
 #include "skytrack/io/script.hpp"
 #include "skytrack/eval/report.hpp"
 #include "skytrack/eval/runner.hpp"
+#include "skytrack/vision/kcf_tracker.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,6 +22,7 @@ namespace {
 struct BenchCliOptions {
   std::string dataset;
   std::vector<std::string> trackers;
+  std::vector<std::string> variants;  // extra KCF variant files (YAML), for parameter studies
   std::string output;
   int threads = 1;  // OpenCV threads: 1 so timings are single-core (issue 2: "on one thread")
   std::vector<std::string> sequences;
@@ -91,7 +93,20 @@ class Progress {
 };
 
 int run_bench(const BenchCliOptions& o) {
-  const auto registry = make_tracker_registry();
+  auto registry = make_tracker_registry();
+  for (const auto& file : o.variants) {
+    YAML::Node doc;
+    try {
+      doc = YAML::LoadFile(file);
+    } catch (const std::exception& e) {
+      std::cerr << "skytrack bench: --variant " << file << ": " << e.what() << "\n";
+      return 2;
+    }
+    if (auto s = vision::register_kcf_variant(registry, doc, file); !s) {
+      std::cerr << "skytrack bench: --variant " << file << ": " << s.error().message << "\n";
+      return 2;
+    }
+  }
   // Unknown tracker names fail before any work.
   auto trackers = eval::resolve_trackers(registry, o.trackers);
   if (!trackers) {
@@ -161,6 +176,10 @@ void add_bench_command(CLI::App& app, CommandRun& run) {
       ->required();
   cmd->add_option("--trackers", opts->trackers, "Comma-separated tracker names (default: every registered tracker; see `skytrack trackers`)")
       ->delimiter(',');
+  cmd->add_option("--variant", opts->variants,
+                  "A KCF variant file (YAML: name, optional base = a built-in KCF variant, params), registered beside the "
+                  "built-in trackers for --trackers to name; repeatable (parameter studies)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--output", opts->output, "Output folder for summary.md/.json, overall.csv, per_sequence.csv, plots, results/")
       ->required();
   cmd->add_option("--threads", opts->threads, "OpenCV threads (1 = single-threaded timings)")->check(CLI::Range(1, 256))->capture_default_str();

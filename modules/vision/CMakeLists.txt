@@ -5,7 +5,8 @@ set(SKYTRACK_KCF_VARIANT_FILES
   config/kcf.yaml
   config/kcf-onboard.yaml
   config/kcf-no-evidence.yaml
-  config/kcf-paper.yaml)
+  config/kcf-paper.yaml
+  config/kcf-robust.yaml)
 set(SKYTRACK_KCF_VARIANT_TEXTS "")
 foreach(file IN LISTS SKYTRACK_KCF_VARIANT_FILES)
   file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${file} text)
@@ -30,6 +31,7 @@ skytrack_add_module(NAME vision
     src/kcf_params.cpp
     src/correlation_filter.cpp
     src/loss_monitor.cpp
+    src/appearance_verifier.cpp
     src/redetector.cpp
     src/kcf_variants.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/generated/kcf_variants_data.cpp

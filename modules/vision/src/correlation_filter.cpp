@@ -28,7 +28,13 @@ CorrelationFilter::CorrelationFilter(const KcfParams& params)
 
 void CorrelationFilter::init(const cv::Mat& frame, cv::Point2d centre_px, cv::Size2d target_px) {
   // Fixed template: the padded window is resampled to about template_size_px^2 template pixels.
-  const double pw = target_px.width * (1.0 + params_.padding), ph = target_px.height * (1.0 + params_.padding);
+  // A tiny target's window spans at least min_window_px on its shorter side (kcf_params.hpp (b)).
+  double padding = params_.padding;
+  if (params_.min_window_px > 0.0) {
+    const double short_side = std::min(target_px.width, target_px.height);
+    padding = std::max(padding, std::min(params_.max_padding, params_.min_window_px / short_side - 1.0));
+  }
+  const double pw = target_px.width * (1.0 + padding), ph = target_px.height * (1.0 + padding);
   const double t = std::sqrt(pw * ph) / params_.template_size_px;  // image px per template px
   const int cell = params_.cell_size_px;
   auto cells_for = [&](double side_px) {

@@ -18,7 +18,8 @@ KcfTracker::KcfTracker(KcfParams params, std::string name)
       filter_(params),
       scale_filter_(params.scale, params.grey_hog),
       loss_(params),
-      redetector_(params) {
+      redetector_(params),
+      verifier_(params) {
   SKYTRACK_CHECK(validate(params_).ok(), "KcfTracker: invalid parameters (use KcfTracker::create to get the reason)");
 }
 
@@ -64,6 +65,10 @@ Status KcfTracker::init(const cv::Mat& frame, Timestamp t_capture, const cv::Rec
   evidence_model_.reset();
   evidence_model_.learn(frame, last_box_px_, 1.0);
   loss_.reset(evidence_model_.evidence(frame, last_box_px_));
+  if (params_.appearance_check) verifier_.reset(frame, last_box_px_);
+  low_similarity_frames_ = 0;
+  similarity_.reset();
+  similarity_average_ = 1.0;
   last_t_ = t_capture;
   frame_period_ = Duration(0);
   scale_phase_ = 0;
@@ -127,7 +132,10 @@ bool KcfTracker::redetect(const cv::Mat& frame, const TrackHint& prior, TrackOut
                                  evidence >= params_.redetect_evidence_pass * evidence_average;
     // The estimator's gate: a window far outside where the prediction can be is not the target.
     const bool in_gate = !prior.centre_px || !prior.radius_px || cv::norm(d.centre_px - *prior.centre_px) <= *prior.radius_px;
-    const bool qualifies = in_gate && d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction &&
+    // The stored appearance: the background the filter learnt does not pass for the target.
+    std::optional<double> sim;
+    if (params_.appearance_check) sim = verifier_.similarity(frame, box);
+    const bool qualifies = (!sim || *sim >= params_.appearance_redetect_factor * similarity_average_) && in_gate && d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction &&
                            (params_.redetect_colour_factor <= 0.0 || evidence_backed ||
                             colour_model_.score(frame, box) >= params_.redetect_colour_factor * colour_score_average_) &&
                            (!evidence_checks || evidence >= params_.redetect_evidence_factor * evidence_average);
@@ -165,6 +173,7 @@ bool KcfTracker::redetect(const cv::Mat& frame, const TrackHint& prior, TrackOut
     centre_px_ = best.centre_px;
     velocity_px_ = {};
     loss_.reacquired(best.peak);
+    low_similarity_frames_ = 0;
     last_box_px_ = box;
     out.box_px = box;
     out.status = best.peak < params_.uncertain_threshold ? TrackStatus::kUncertain : TrackStatus::kTracking;
@@ -194,7 +203,17 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture
     out.psr = d.psr;
     const cv::Rect2d box = box_at(d.centre_px, scale_);
     const LossVerdict verdict = loss_.assess(d.peak, evidence_model_.evidence(frame, box), visible_fraction(box, frame.size()));
-    if (verdict.status == TrackStatus::kLost) {
+    // The stored appearance checks the filter's answer (appearance_verifier.hpp).
+    similarity_.reset();
+    bool appearance_hold = false;
+    if (params_.appearance_check && verdict.status != TrackStatus::kLost) {
+      similarity_ = verifier_.similarity(frame, box);
+      const bool low = similarity_ && *similarity_ < params_.appearance_lost_factor * similarity_average_;
+      low_similarity_frames_ = low ? low_similarity_frames_ + 1 : 0;
+      appearance_hold = similarity_ && *similarity_ < params_.appearance_hold_factor * similarity_average_;
+      if (low_similarity_frames_ >= params_.appearance_frames) loss_.lose();
+    }
+    if (loss_.lost()) {
       // Seed 000 III-B: the target is lost; freeze the model, keep the last box, start re-detecting.
       redetector_.start(centre_px_);
       velocity_px_ = {};
@@ -211,7 +230,7 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture
         }
       }
     } else {
-      const bool hold = verdict.hold;
+      const bool hold = verdict.hold || appearance_hold;
       cv::Point2d found = d.centre_px;
       if (params_.colour_recentre_weight > 0.0 && verdict.colour_checks && !hold) {
         // A partial occlusion can leave the filter half on the occluder: the target's colours say where it is.
@@ -220,8 +239,8 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture
       const double b = params_.velocity_smoothing;
       velocity_px_ = (1.0 - b) * velocity_px_ + b * (found - centre_px_);
       centre_px_ = found;
-      const bool uncertain = verdict.status == TrackStatus::kUncertain;
-      out.status = verdict.status;
+      const bool uncertain = verdict.status == TrackStatus::kUncertain || appearance_hold;
+      out.status = uncertain ? TrackStatus::kUncertain : verdict.status;
       const double rate = hold ? 0.0 : params_.interp_factor * (uncertain ? params_.uncertain_learning_factor : 1.0);
       const int scale_every = frames_in(params_.scale_interval_s);
       const bool scale_frame = params_.scale_adaptation && ++scale_phase_ >= scale_every;
@@ -254,6 +273,10 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture
       }
       // (The evidence's running average learnt in the loss monitor's assessment.)
       if (!uncertain) evidence_model_.learn(frame, last_box_px_, params_.colour_evidence_rate);
+      if (params_.appearance_check && !uncertain) {
+        verifier_.learn(frame, last_box_px_);
+        if (similarity_) similarity_average_ += params_.peak_average_rate * (*similarity_ - similarity_average_);
+      }
     }
   } else if (params_.redetection) {
     redetect(frame, hint, out);
@@ -286,6 +309,24 @@ cv::Mat KcfTracker::response_map() const {
   return out;
 }
 
+namespace {
+
+// The variant's parameters first, the caller's keys over them (one level of sections merged).
+YAML::Node merge_params(const YAML::Node& defaults, const YAML::Node& params) {
+  YAML::Node merged = YAML::Clone(defaults);
+  for (const auto& kv : params) {
+    const std::string key = kv.first.as<std::string>();
+    if (kv.second.IsMap() && merged[key] && merged[key].IsMap()) {
+      for (const auto& sub : kv.second) merged[key][sub.first.as<std::string>()] = YAML::Clone(sub.second);
+    } else {
+      merged[key] = YAML::Clone(kv.second);
+    }
+  }
+  return merged;
+}
+
+}  // namespace
+
 void register_kcf_trackers(TrackerRegistry& registry) {
   auto make = [](const std::string& name, const YAML::Node& defaults) {
     return [name, defaults](const YAML::Node& params) -> Result<std::unique_ptr<Tracker>> {
@@ -293,14 +334,7 @@ void register_kcf_trackers(TrackerRegistry& registry) {
       YAML::Node merged = YAML::Clone(defaults);
       if (params && !params.IsNull()) {
         if (!params.IsMap()) return make_error(ErrorCode::kInvalidArgument, name + ": parameters must be a YAML map");
-        for (const auto& kv : params) {
-          const std::string key = kv.first.as<std::string>();
-          if (kv.second.IsMap() && merged[key] && merged[key].IsMap()) {
-            for (const auto& sub : kv.second) merged[key][sub.first.as<std::string>()] = YAML::Clone(sub.second);
-          } else {
-            merged[key] = YAML::Clone(kv.second);
-          }
-        }
+        merged = merge_params(defaults, params);
       }
       auto p = load_params<KcfParams>(merged, name + " parameters");
       if (!p) return p.error();
@@ -311,6 +345,36 @@ void register_kcf_trackers(TrackerRegistry& registry) {
   };
   for (const KcfVariant& v : kcf_variants())
     check_ok(registry.add(v.name, v.description, make(v.name, v.params)), "registering a built-in KCF variant (a name taken twice is a bug)");
+}
+
+Status register_kcf_variant(TrackerRegistry& registry, const YAML::Node& doc, const std::string& source) {
+  if (!doc.IsMap() || !doc["name"] || !doc["params"] || !doc["params"].IsMap())
+    return make_error(ErrorCode::kInvalidArgument, source + ": a KCF variant needs `name` and a `params` map");
+  const std::string name = doc["name"].as<std::string>();
+  YAML::Node params = doc["params"];
+  std::string base = "kcf";
+  if (doc["base"]) {
+    base = doc["base"].as<std::string>();
+    const auto& all = kcf_variants();
+    const auto it = std::find_if(all.begin(), all.end(), [&](const KcfVariant& v) { return v.name == base; });
+    if (it == all.end()) return make_error(ErrorCode::kInvalidArgument, source + ": base `" + base + "` is not a built-in KCF variant");
+    params = merge_params(it->params, params);
+  }
+  // Checked now, so that a bad key fails before any work.
+  if (auto p = load_params<KcfParams>(params, source + " params"); !p) return p.error();
+  else if (auto s = validate(*p); !s) return make_error(ErrorCode::kInvalidArgument, source + ": " + s.error().message);
+  const std::string description = doc["description"] ? doc["description"].as<std::string>() : "variant of " + base + " from " + source;
+  // The factory of the built-in `kcf` (the defaults) with this file's parameters under the caller's.
+  auto factory = [name, params](const YAML::Node& caller) -> Result<std::unique_ptr<Tracker>> {
+    const YAML::Node merged = caller && !caller.IsNull() && caller.IsMap() ? merge_params(params, caller) : params;
+    if (caller && !caller.IsNull() && !caller.IsMap()) return make_error(ErrorCode::kInvalidArgument, name + ": parameters must be a YAML map");
+    auto p = load_params<KcfParams>(merged, name + " parameters");
+    if (!p) return p.error();
+    auto t = KcfTracker::create(*p, name);
+    if (!t) return t.error();
+    return std::unique_ptr<Tracker>(std::move(*t));
+  };
+  return registry.add(name, description, factory);
 }
 
 }  // namespace skytrack::vision

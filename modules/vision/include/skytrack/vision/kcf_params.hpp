@@ -114,6 +114,31 @@ struct KcfParams {
   double redetect_motion_interval_s = 0.0;
   detection::MotionDetectorParams motion;  // the moving-object detector (section "motion")
 
+  // Issue 18 item 3: what small targets in front of textured ground need (kcf-robust). Each is off in
+  // kcf's defaults; docs/BENCHMARKS.md has each one's measurement and which sequences chose its value.
+  // (b) A search window sized for tiny targets: the window's shorter side spans at least
+  // min_window_px image px (the padding grows for a small target, up to max_padding), so that a
+  // 12 px target that moves 5 px a frame stays inside it; the Gaussian narrowing of the cosine
+  // window (window_sigma_factor) keeps the features weighted to the target, which makes the larger
+  // window a masked filter on a larger sample, the cheap form of background-aware training
+  // (BACF, Kiani Galoogahi, Fagg, Lucey ICCV 2017: a target-sized filter trained on all shifts of a
+  // larger window). 0: off (the padding alone, as KCF). skytrack
+  double min_window_px = 0.0;        // image px, [0, 2000]
+  double max_padding = 4.0;          // the padding min_window_px may grow to, [0, 10]
+  // (c) A stored appearance model checks the filter's answer (appearance_verifier.hpp): the found
+  // box's similarity to a grey template from trusted frames, against the target's surroundings.
+  bool appearance_check = false;     // on/off; skytrack
+  int appearance_template_px = 12;   // template side, template px, [4, 64]
+  double appearance_min_contrast = 0.04;   // the check applies only while the target differs from its surroundings by this (mean |grey| / 255), [0, 1]
+  // Thresholds relative to the running average similarity of the verified frames (its rate
+  // peak_average_rate; 1 at the selection): a patch of ground can look like a plain target, if less
+  // than the target does.
+  double appearance_hold_factor = 0.8;  // under this x the average: uncertain, nothing learns, [0, 2]
+  double appearance_lost_factor = 0.7;  // under this x the average for appearance_frames frames in a row: lost, [0, 2]
+  int appearance_frames = 3;            // consecutive observations, hence frames, [1, 1000]
+  double appearance_redetect_factor = 0.9;  // re-detection candidates need this x the average, [0, 2]
+  double appearance_rate = 0.02;     // learning rate of the template (and the surroundings' reference) on verified frames, [0, 1]
+
   template <class V>
   void visit(V& v) {
     v.field("padding", padding, 0.0, 10.0);
@@ -177,6 +202,16 @@ struct KcfParams {
     v.field("redetect_motion_interval_s", redetect_motion_interval_s, 0.0, 10.0);
     v.field("scale_interval_s", scale_interval_s, 0.0, 10.0);
     v.section("motion", motion);
+    v.field("min_window_px", min_window_px, 0.0, 2000.0);
+    v.field("max_padding", max_padding, 0.0, 10.0);
+    v.field("appearance_check", appearance_check);
+    v.field("appearance_template_px", appearance_template_px, 4, 64);
+    v.field("appearance_min_contrast", appearance_min_contrast, 0.0, 1.0);
+    v.field("appearance_hold_factor", appearance_hold_factor, 0.0, 2.0);
+    v.field("appearance_lost_factor", appearance_lost_factor, 0.0, 2.0);
+    v.field("appearance_frames", appearance_frames, 1, 1000);
+    v.field("appearance_rate", appearance_rate, 0.0, 1.0);
+    v.field("appearance_redetect_factor", appearance_redetect_factor, 0.0, 2.0);
   }
 };
 

@@ -79,6 +79,7 @@
 #include <optional>
 #include <string>
 
+#include "skytrack/vision/appearance_verifier.hpp"
 #include "skytrack/vision/colour_model.hpp"
 #include "skytrack/vision/correlation_filter.hpp"
 #include "skytrack/vision/kcf_params.hpp"
@@ -117,6 +118,8 @@ class KcfTracker final : public Tracker {
   [[nodiscard]] Duration frame_period() const { return frame_period_; }
   // Motion detection of the last frame while lost (empty otherwise): for inspection and tests.
   [[nodiscard]] const detection::MotionDetection& last_motion() const { return redetector_.motion(); }
+  // The appearance check's similarity of the last tracked box (nullopt: off, or it did not apply).
+  [[nodiscard]] std::optional<double> appearance_similarity() const { return similarity_; }
 
  private:
   // The translation search while tracking: the last position, where the velocity puts the target, and
@@ -138,6 +141,10 @@ class KcfTracker final : public Tracker {
   Redetector redetector_;      // where to look for it while lost, and when to believe a find
   ColourModel colour_model_;   // verifies re-detection candidates (colour_model.hpp)
   ColourEvidence evidence_model_;  // target colours against the surroundings (occlusion evidence)
+  AppearanceVerifier verifier_;    // checks the filter's answer against a stored template (appearance_check)
+  int low_similarity_frames_ = 0;  // tracked frames in a row under appearance_lost_factor x similarity_average_
+  std::optional<double> similarity_;  // of the last tracked box
+  double similarity_average_ = 1.0;   // running average of the verified frames' similarity (peak_average_rate)
 
   bool initialised_ = false;
   cv::Size2d target0_px_;       // target size at init
@@ -163,5 +170,11 @@ class KcfTracker final : public Tracker {
 // and re-detection by plain frame differencing (no camera-motion compensation). Each takes a
 // KcfParams YAML map over its variant's parameters.
 void register_kcf_trackers(TrackerRegistry& registry);
+
+// Registers one more KCF variant from a YAML document like those of modules/vision/config/ (name,
+// optional description, params), whose optional `base` names the built-in variant its params go
+// over (default kcf). For parameter studies (`skytrack bench --variant FILE`). source names the
+// document in errors. Errors: a missing name or params, an unknown base, bad parameters, a name taken.
+Status register_kcf_variant(TrackerRegistry& registry, const YAML::Node& doc, const std::string& source);
 
 }  // namespace skytrack::vision

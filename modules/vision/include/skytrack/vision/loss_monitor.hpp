@@ -41,6 +41,8 @@ class LossMonitor {
   LossVerdict assess(double peak, double evidence, double visible_fraction);
   // The re-detector accepted a candidate with response peak `peak`: tracking again.
   void reacquired(double peak);
+  // Lost for a reason the monitor does not see itself (the appearance check, appearance_verifier.hpp).
+  void lose() { lost_ = true; }
 
   [[nodiscard]] bool lost() const { return lost_; }
   // The colour checks apply: they are on and the evidence average shows the target's colours.
