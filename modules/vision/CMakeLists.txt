@@ -64,4 +64,5 @@ skytrack_add_test(NAME kcf_test
     test/redetector_test.cpp
     test/kcf_tracker_test.cpp
     test/small_target_test.cpp
+    test/appearance_verifier_test.cpp
   DEPS skytrack::vision opencv_imgproc opencv_imgcodecs)

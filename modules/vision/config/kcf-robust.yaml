@@ -3,9 +3,12 @@
 # over the defaults (kcf_params.hpp), which a caller's parameters override key by key.
 name: kcf-robust
 description: >-
-  recommended: kcf plus a stored appearance model that checks the filter's answer (a box the
-  template does not recognise turns uncertain, then lost, so the ground cannot pass for the target)
-  and a minimum search window for tiny targets (docs/BENCHMARKS.md, issue 18)
+  recommended: kcf plus a stored appearance model that checks the filter's answer (a box no more
+  like the target's template than its surroundings are turns uncertain, then lost, so the ground
+  cannot pass for the target) (docs/BENCHMARKS.md, issue 18)
 params:
   appearance_check: true
-  min_window_px: 48
+  appearance_uncertain_factor: 0.8
+  appearance_lost_factor: 0.3
+  appearance_frames: 30
+  appearance_redetect_factor: 0.7

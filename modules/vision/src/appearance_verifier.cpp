@@ -50,8 +50,12 @@ void AppearanceVerifier::reset(const cv::Mat& frame, const cv::Rect2d& box_px) {
 }
 
 std::optional<double> AppearanceVerifier::similarity(const cv::Mat& frame, const cv::Rect2d& box_px) {
-  if (!active() || !patch(frame, box_px, patch_)) return std::nullopt;
+  if (template_.empty() || !patch(frame, box_px, patch_)) return std::nullopt;
   const double d = cv::norm(patch_, template_, cv::NORM_L1) / double(patch_.total());
+  // The reference: the box's surroundings in this frame (a box on the ground looks like the ground
+  // around it, so it is no more like the target than they are).
+  reference_ = surroundings(frame, box_px);
+  if (reference_ < params_.appearance_min_contrast) return std::nullopt;
   return 1.0 - d / reference_;
 }
 
@@ -62,8 +66,6 @@ void AppearanceVerifier::learn(const cv::Mat& frame, const cv::Rect2d& box_px) {
   cv::Mat p;
   if (!patch(frame, box_px, p)) return;
   cv::addWeighted(template_, 1.0 - a, p, a, 0.0, template_);
-  const double s = surroundings(frame, box_px);
-  if (s >= 0.0) reference_ = (1.0 - a) * reference_ + a * s;
 }
 
 }  // namespace skytrack::vision

@@ -46,9 +46,10 @@ Status validate(const KcfParams& params) {
     return make_error(ErrorCode::kInvalidArgument, "kcf: scale.scale_count must be odd, got " + std::to_string(p.scale.scale_count));
   if (p.template_size_px < p.cell_size_px * p.min_template_cells / 2)
     return make_error(ErrorCode::kInvalidArgument, "kcf: template_size_px is too small for cell_size_px x min_template_cells");
-  if (p.appearance_lost_factor > p.appearance_hold_factor)
+  if (p.appearance_lost_factor > p.appearance_uncertain_factor)
     return make_error(ErrorCode::kInvalidArgument, "kcf: appearance_lost_factor (" + std::to_string(p.appearance_lost_factor) +
-                                                       ") must be <= appearance_hold_factor (" + std::to_string(p.appearance_hold_factor) + ")");
+                                                       ") must be <= appearance_uncertain_factor (" +
+                                                       std::to_string(p.appearance_uncertain_factor) + ")");
   return detection::MotionDetector::validate(p.motion);
 }
 

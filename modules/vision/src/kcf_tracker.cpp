@@ -29,8 +29,13 @@ Result<std::unique_ptr<KcfTracker>> KcfTracker::create(const KcfParams& params, 
 }
 
 cv::Rect2d KcfTracker::box_at(cv::Point2d centre, double scale) const {
-  const double w = target0_px_.width * scale, h = target0_px_.height * scale;
-  return {centre.x - w / 2.0, centre.y - h / 2.0, w, h};
+  const cv::Size2d s = size_at(scale);
+  return {centre.x - s.width / 2.0, centre.y - s.height / 2.0, s.width, s.height};
+}
+
+cv::Size2d KcfTracker::size_at(double scale) const {
+  // aspect_ is 1 without aspect_adaptation (the same bits as the size times the scale).
+  return {target0_px_.width * scale * aspect_, target0_px_.height * scale / aspect_};
 }
 
 double KcfTracker::visible_fraction(const cv::Rect2d& box, cv::Size image) const {
@@ -57,6 +62,11 @@ Status KcfTracker::init(const cv::Mat& frame, Timestamp t_capture, const cv::Rec
     scale_filter_ = ScaleFilter(params_.scale, params_.grey_hog);
     scale_filter_.init(frame, centre_px_, target0_px_);
   }
+  aspect_ = 1.0;
+  if (params_.aspect_adaptation) {
+    aspect_filter_ = ScaleFilter(params_.scale, params_.grey_hog, true);
+    aspect_filter_.init(frame, centre_px_, target0_px_);
+  }
   if (auto s = redetector_.reset(frame); !s) return s;
   last_box_px_ = box_at(centre_px_, scale_);
   colour_model_.reset();
@@ -68,7 +78,7 @@ Status KcfTracker::init(const cv::Mat& frame, Timestamp t_capture, const cv::Rec
   if (params_.appearance_check) verifier_.reset(frame, last_box_px_);
   low_similarity_frames_ = 0;
   similarity_.reset();
-  similarity_average_ = 1.0;
+  similarity_average_ = 0.0;
   last_t_ = t_capture;
   frame_period_ = Duration(0);
   scale_phase_ = 0;
@@ -135,7 +145,8 @@ bool KcfTracker::redetect(const cv::Mat& frame, const TrackHint& prior, TrackOut
     // The stored appearance: the background the filter learnt does not pass for the target.
     std::optional<double> sim;
     if (params_.appearance_check) sim = verifier_.similarity(frame, box);
-    const bool qualifies = (!sim || *sim >= params_.appearance_redetect_factor * similarity_average_) && in_gate && d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction &&
+    const bool appearance_ok = !sim || params_.appearance_redetect_factor <= 0.0 || *sim >= params_.appearance_redetect_factor * similarity_average_;
+    const bool qualifies = appearance_ok && in_gate && d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction &&
                            (params_.redetect_colour_factor <= 0.0 || evidence_backed ||
                             colour_model_.score(frame, box) >= params_.redetect_colour_factor * colour_score_average_) &&
                            (!evidence_checks || evidence >= params_.redetect_evidence_factor * evidence_average);
@@ -205,12 +216,17 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture
     const LossVerdict verdict = loss_.assess(d.peak, evidence_model_.evidence(frame, box), visible_fraction(box, frame.size()));
     // The stored appearance checks the filter's answer (appearance_verifier.hpp).
     similarity_.reset();
-    bool appearance_hold = false;
+    bool appearance_hold = false, appearance_uncertain = false;
     if (params_.appearance_check && verdict.status != TrackStatus::kLost) {
       similarity_ = verifier_.similarity(frame, box);
-      const bool low = similarity_ && *similarity_ < params_.appearance_lost_factor * similarity_average_;
+      // The first measured similarity starts the average (the selection's own, 1, is no reference).
+      if (similarity_ && similarity_average_ <= 0.0) similarity_average_ = std::max(*similarity_, 1e-3);
+      // A factor of 0 switches its rule off.
+      const bool low = similarity_ && params_.appearance_lost_factor > 0.0 && *similarity_ < params_.appearance_lost_factor * similarity_average_;
       low_similarity_frames_ = low ? low_similarity_frames_ + 1 : 0;
-      appearance_hold = similarity_ && *similarity_ < params_.appearance_hold_factor * similarity_average_;
+      appearance_hold = similarity_ && params_.appearance_hold_factor > 0.0 && *similarity_ < params_.appearance_hold_factor * similarity_average_;
+      appearance_uncertain = similarity_ && params_.appearance_uncertain_factor > 0.0 &&
+                             *similarity_ < params_.appearance_uncertain_factor * similarity_average_;
       if (low_similarity_frames_ >= params_.appearance_frames) loss_.lose();
     }
     if (loss_.lost()) {
@@ -240,14 +256,20 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture
       velocity_px_ = (1.0 - b) * velocity_px_ + b * (found - centre_px_);
       centre_px_ = found;
       const bool uncertain = verdict.status == TrackStatus::kUncertain || appearance_hold;
-      out.status = uncertain ? TrackStatus::kUncertain : verdict.status;
+      out.status = uncertain || appearance_uncertain ? TrackStatus::kUncertain : verdict.status;
       const double rate = hold ? 0.0 : params_.interp_factor * (uncertain ? params_.uncertain_learning_factor : 1.0);
       const int scale_every = frames_in(params_.scale_interval_s);
       const bool scale_frame = params_.scale_adaptation && ++scale_phase_ >= scale_every;
       if (scale_frame) scale_phase_ = 0;
       if (scale_frame && !uncertain) {
-        const double f = scale_filter_.estimate(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_));
+        const double f = scale_filter_.estimate(frame, centre_px_, size_at(scale_));
         scale_ = std::clamp(scale_ * std::pow(f, params_.scale_damping), min_scale_, max_scale_);
+        if (params_.aspect_adaptation) {
+          // The width grows by the factor and the height shrinks by it (scale_filter.hpp, aspect).
+          const double a = aspect_filter_.estimate(frame, centre_px_, size_at(scale_));
+          const double lim = std::sqrt(params_.max_aspect_change);
+          aspect_ = std::clamp(aspect_ * std::pow(a, params_.scale_damping), 1.0 / lim, lim);
+        }
       }
       if (hint.scale && *hint.scale > 0.0) {
         // The range's word on the size: bounded, and a pull towards it (see the header).
@@ -261,8 +283,10 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture
         } else {
           filter_.train(frame, centre_px_, scale_, rate);
         }
-        if (scale_frame)
-          scale_filter_.update(frame, centre_px_, cv::Size2d(target0_px_.width * scale_, target0_px_.height * scale_), scale_every);
+        if (scale_frame) {
+          scale_filter_.update(frame, centre_px_, size_at(scale_), scale_every);
+          if (params_.aspect_adaptation) aspect_filter_.update(frame, centre_px_, size_at(scale_), scale_every);
+        }
       }
       last_box_px_ = box_at(centre_px_, scale_);
       out.box_px = last_box_px_;
@@ -273,10 +297,10 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture
       }
       // (The evidence's running average learnt in the loss monitor's assessment.)
       if (!uncertain) evidence_model_.learn(frame, last_box_px_, params_.colour_evidence_rate);
-      if (params_.appearance_check && !uncertain) {
-        verifier_.learn(frame, last_box_px_);
-        if (similarity_) similarity_average_ += params_.peak_average_rate * (*similarity_ - similarity_average_);
-      }
+      // (Not on frames it doubts: a box left on the ground would teach the average the ground's.)
+      if (params_.appearance_check && !appearance_hold && !appearance_uncertain && similarity_)
+        similarity_average_ += params_.peak_average_rate * (*similarity_ - similarity_average_);
+      if (params_.appearance_check && !uncertain && !appearance_uncertain) verifier_.learn(frame, last_box_px_);
     }
   } else if (params_.redetection) {
     redetect(frame, hint, out);

@@ -17,7 +17,8 @@ namespace {
 constexpr double kBaseOversample = 1.5;
 }  // namespace
 
-ScaleFilter::ScaleFilter(ScaleFilterParams params, bool grey_hog) : params_(params), grey_hog_(grey_hog), fhog_(params.cell_size_px, 9) {
+ScaleFilter::ScaleFilter(ScaleFilterParams params, bool grey_hog, bool aspect)
+    : params_(params), grey_hog_(grey_hog), aspect_(aspect), fhog_(params.cell_size_px, 9) {
   SKYTRACK_CHECK(params_.scale_count >= 3 && params_.scale_count % 2 == 1, "ScaleFilter: scale_count must be odd and >= 3");
   const int S = params_.scale_count, c = S / 2;
   factors_.resize(std::size_t(S));
@@ -96,7 +97,9 @@ void ScaleFilter::sample(const cv::Mat& image, cv::Point2d centre, cv::Size2d ta
   int d = 0;
   for (int n = 0; n < S; ++n) {
     const double f = factors_[std::size_t(n)];
-    const double rw = target.width * f * bx, rh = target.height * f * by;  // the sample's region, base pixels
+    // The sample's region, base pixels (aspect: the width by f, the height by 1 / f, within the base
+    // region too, since 1 / f <= the largest factor).
+    const double rw = target.width * f * bx, rh = target.height * (aspect_ ? 1.0 / f : f) * by;
     if (base->type() == CV_8UC1) {
       const double sx = rw / model_px_.width, sy = rh / model_px_.height;
       resample_grey(*base, base_centre.x - rw / 2.0 + 0.5 * sx - 0.5, base_centre.y - rh / 2.0 + 0.5 * sy - 0.5, sx, sy, model_px_, patch_,

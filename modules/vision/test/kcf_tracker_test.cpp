@@ -574,7 +574,7 @@ TEST(KcfTracker, VariantsAreTheEmbeddedYamlFiles) {
     ASSERT_TRUE(p.ok()) << v.name << ": " << p.error().message;
     EXPECT_TRUE(validate(*p).ok()) << v.name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"kcf", "kcf-onboard", "kcf-no-evidence", "kcf-paper"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"kcf", "kcf-onboard", "kcf-no-evidence", "kcf-paper", "kcf-robust"}));
   TrackerRegistry registry;
   register_kcf_trackers(registry);
   for (const auto& n : names) {

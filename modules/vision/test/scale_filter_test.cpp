@@ -77,6 +77,26 @@ TEST(ScaleFilter, EstimatesASyntheticZoom) {
   }
 }
 
+// The aspect mode (issue 18 item 3e): the image stretched by a in x and shrunk by a in y about the
+// target (a car turning, seen from above) gives an estimate of a; a plain zoom gives about 1.
+TEST(ScaleFilter, AspectModeEstimatesAStretch) {
+  const cv::Rect box(170, 120, 60, 48);
+  const cv::Mat base = scene_with_object({400, 300}, box, 40);
+  const cv::Point2d c = centre_of(box);
+  const cv::Point2d cc(c.x - 0.5, c.y - 0.5);
+  for (const double a : {0.95, 1.0, 1.04}) {
+    ScaleFilter filter(ScaleFilterParams{}, true, true);
+    filter.init(base, c, box.size());
+    const cv::Matx23d M(a, 0, (1 - a) * cc.x, 0, 1 / a, (1 - 1 / a) * cc.y);
+    cv::Mat img;
+    cv::warpAffine(base, img, M, base.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    EXPECT_NEAR(filter.estimate(img, c, box.size()), a, 0.012) << "stretch " << a;
+  }
+  ScaleFilter filter(ScaleFilterParams{}, true, true);
+  filter.init(base, c, box.size());
+  EXPECT_NEAR(filter.estimate(warp(base, 1.03, c, {0, 0}), c, box.size()), 1.0, 0.012);
+}
+
 // Followed frame by frame (estimate, then update at the new size), a steady zoom of 1% a frame is
 // tracked over 20 frames; an update standing for 2 frames forgets at the rate of two.
 TEST(ScaleFilter, FollowsASteadyZoom) {

@@ -11,15 +11,17 @@
 //
 //   distance      d(P, T) = mean |P - T| over the template's pixels (grey, template x template,
 //                 resampled by area), P the found box, T the template;
-//   reference     d_bg = mean of d(T, P_k) over the 8 boxes one box away around the target (at the
-//                 selection, then a running average on verified frames): how different the target is
-//                 from what surrounds it;
-//   similarity    s = 1 - d(P, T) / d_bg: 1 identical, 0 as unlike the target as its surroundings.
+//   reference     d_bg = mean of d(T, P_k) over the 8 boxes one box away around the found box, in the
+//                 same frame: how unlike the target what surrounds the box is;
+//   similarity    s = 1 - d(P, T) / d_bg: 1 identical, 0 no more like the target than its
+//                 surroundings (a box on the ground looks like the ground around it: s near 0,
+//                 however well the filter's response says it matches the ground the filter learnt).
 //
 // The absolute grey distance (not a normalised cross-correlation) because the targets it is for are
 // often plain: a 12 px dark drone on a cloud has no inner texture for a correlation to see, but its
 // grey level differs from the cloud's. Like the DAT-style colour evidence (colour_model.hpp), the
-// check applies only where the target stands out (d_bg at least appearance_min_contrast).
+// check applies only where the box's surroundings differ from the target (d_bg at least
+// appearance_min_contrast).
 // The ingredient is the re-detection verification of long-term trackers (TLD's object model,
 // Kalal, Mikolajczyk, Matas TPAMI 2012 sec. 5.2: nearest-neighbour similarity to stored patches;
 // LCT's online detector, Ma et al. CVPR 2015), reduced to one template and one distance.
@@ -41,11 +43,10 @@ class AppearanceVerifier {
   // Similarity of the box to the template (see above); nullopt where the check does not apply (not
   // reset, the target does not stand out from its surroundings, or the box is outside the image).
   [[nodiscard]] std::optional<double> similarity(const cv::Mat& frame, const cv::Rect2d& box_px);
-  // A verified frame: the template and the surroundings' reference learn at appearance_rate.
+  // A verified frame: the template learns at appearance_rate.
   void learn(const cv::Mat& frame, const cv::Rect2d& box_px);
 
-  [[nodiscard]] bool active() const { return !template_.empty() && reference_ >= params_.appearance_min_contrast; }
-  [[nodiscard]] double reference() const { return reference_; }  // d_bg, grey levels / 255
+  [[nodiscard]] double reference() const { return reference_; }  // d_bg of the last similarity(), grey levels / 255
   [[nodiscard]] const cv::Mat& templ() const { return template_; }
 
  private:

@@ -130,14 +130,23 @@ struct KcfParams {
   bool appearance_check = false;     // on/off; skytrack
   int appearance_template_px = 12;   // template side, template px, [4, 64]
   double appearance_min_contrast = 0.04;   // the check applies only while the target differs from its surroundings by this (mean |grey| / 255), [0, 1]
-  // Thresholds relative to the running average similarity of the verified frames (its rate
-  // peak_average_rate; 1 at the selection): a patch of ground can look like a plain target, if less
-  // than the target does.
-  double appearance_hold_factor = 0.8;  // under this x the average: uncertain, nothing learns, [0, 2]
-  double appearance_lost_factor = 0.7;  // under this x the average for appearance_frames frames in a row: lost, [0, 2]
-  int appearance_frames = 3;            // consecutive observations, hence frames, [1, 1000]
+  // Thresholds relative to the running average similarity (its rate peak_average_rate, from the
+  // first frame after the selection, over the frames the check did not doubt): a patch of ground can
+  // look like a plain target, if less than the target does. A factor of 0 switches its rule off.
+  double appearance_uncertain_factor = 0.5;  // under this x the average the status is uncertain (nothing else changes), [0, 2]
+  double appearance_hold_factor = 0.0;  // under this x the average: uncertain and nothing learns (0: never), [0, 2]
+  double appearance_lost_factor = 0.3;  // under this x the average for appearance_frames frames in a row: lost, [0, 2]
+  // Consecutive observations, hence frames: a target that turns changes its look for a second or two
+  // (antiuav_ir/video_4: 20 frames) while a box left on the ground stays unlike it. [1, 1000]
+  int appearance_frames = 10;
   double appearance_redetect_factor = 0.9;  // re-detection candidates need this x the average, [0, 2]
   double appearance_rate = 0.02;     // learning rate of the template (and the surroundings' reference) on verified frames, [0, 1]
+  // (e) Aspect ratio: a second DSST filter (scale_filter.hpp, aspect mode, the "scale" section's
+  // parameters) whose samples trade width for height at one area, run with the scale filter: a car
+  // turning changes its box's aspect ratio, which one scale cannot follow (separate width and height
+  // scales, as in fDSST's successors; Danelljan et al. TPAMI 2017 estimate one). skytrack
+  bool aspect_adaptation = false;
+  double max_aspect_change = 3.0;    // the aspect ratio stays within [1 / this, this] x the initial one, [1, 100]
 
   template <class V>
   void visit(V& v) {
@@ -207,11 +216,14 @@ struct KcfParams {
     v.field("appearance_check", appearance_check);
     v.field("appearance_template_px", appearance_template_px, 4, 64);
     v.field("appearance_min_contrast", appearance_min_contrast, 0.0, 1.0);
+    v.field("appearance_uncertain_factor", appearance_uncertain_factor, 0.0, 2.0);
     v.field("appearance_hold_factor", appearance_hold_factor, 0.0, 2.0);
     v.field("appearance_lost_factor", appearance_lost_factor, 0.0, 2.0);
     v.field("appearance_frames", appearance_frames, 1, 1000);
     v.field("appearance_rate", appearance_rate, 0.0, 1.0);
     v.field("appearance_redetect_factor", appearance_redetect_factor, 0.0, 2.0);
+    v.field("aspect_adaptation", aspect_adaptation);
+    v.field("max_aspect_change", max_aspect_change, 1.0, 100.0);
   }
 };
 

@@ -128,6 +128,7 @@ class KcfTracker final : public Tracker {
   // One lost frame: scores the re-detector's candidates; true when one is confirmed (out then tracks).
   bool redetect(const cv::Mat& frame, const TrackHint& prior, TrackOutput& out);
   [[nodiscard]] cv::Rect2d box_at(cv::Point2d centre, double scale) const;
+  [[nodiscard]] cv::Size2d size_at(double scale) const;  // the box's size at scale (and the current aspect)
   [[nodiscard]] double visible_fraction(const cv::Rect2d& box, cv::Size image) const;
   // An interval in seconds as a whole number of frames at the measured frame rate (see "Intervals").
   [[nodiscard]] int frames_in(double interval_s) const;
@@ -137,6 +138,7 @@ class KcfTracker final : public Tracker {
   // The parts, each with its own reason to change.
   CorrelationFilter filter_;   // where the target is, near a given position
   ScaleFilter scale_filter_;   // how big it is
+  ScaleFilter aspect_filter_{ScaleFilterParams{}, true, true};  // its aspect ratio (aspect_adaptation)
   LossMonitor loss_;           // whether it is still there (tracking, uncertain, lost)
   Redetector redetector_;      // where to look for it while lost, and when to believe a find
   ColourModel colour_model_;   // verifies re-detection candidates (colour_model.hpp)
@@ -144,12 +146,13 @@ class KcfTracker final : public Tracker {
   AppearanceVerifier verifier_;    // checks the filter's answer against a stored template (appearance_check)
   int low_similarity_frames_ = 0;  // tracked frames in a row under appearance_lost_factor x similarity_average_
   std::optional<double> similarity_;  // of the last tracked box
-  double similarity_average_ = 1.0;   // running average of the verified frames' similarity (peak_average_rate)
+  double similarity_average_ = 0.0;   // running average of the similarity on frames it did not doubt (peak_average_rate; 0: none yet)
 
   bool initialised_ = false;
   cv::Size2d target0_px_;       // target size at init
   cv::Point2d centre_px_;       // target centre
   double scale_ = 1.0;          // size / initial size
+  double aspect_ = 1.0;         // sqrt of aspect ratio / initial one: width x this, height / this (aspect_adaptation)
   double min_scale_ = 0.0, max_scale_ = 0.0;
   cv::Rect2d last_box_px_;      // last box while tracking (reported while lost)
   int scale_phase_ = 0;         // tracked frames since the scale filter last ran

@@ -64,7 +64,10 @@ class ScaleDft {
 class ScaleFilter {
  public:
   // grey_hog: describe colour patches by the fHOG of their grey version (else the max-gradient channel).
-  explicit ScaleFilter(ScaleFilterParams params = {}, bool grey_hog = true);
+  // aspect: the filter's samples change the width by step^n and the height by step^-n (the same area,
+  // another aspect ratio), and estimate() returns the change of the aspect ratio's square root: the
+  // width grows by it and the height shrinks by it (issue 18 item 3e: a car turning). Otherwise DSST.
+  explicit ScaleFilter(ScaleFilterParams params = {}, bool grey_hog = true, bool aspect = false);
 
   // Learns the scale model of a target of size target_px centred at centre_px. The model patch size
   // is fixed here from the target's aspect ratio.
@@ -85,6 +88,7 @@ class ScaleFilter {
 
   ScaleFilterParams params_;
   bool grey_hog_ = true;
+  bool aspect_ = false;
   Fhog fhog_;
   PatchSampler sampler_;
   std::vector<double> factors_;  // step^n, n = -(S-1)/2 .. (S-1)/2
