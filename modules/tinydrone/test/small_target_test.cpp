@@ -7,7 +7,7 @@
 namespace skytrack::tinydrone {
 namespace {
 
-// Known failures before issue 18 (see modules/vision/test/small_target_test.cpp).
+// Known failures of tinydrone-kcf, whose KCF is kcf (see modules/vision/test/small_target_test.cpp).
 const std::set<std::string> kPlainTargetFailures = {"textured-ground/plain-12px", "textured-ground/plain-20px",
                                                     "patch-then-plain/plain-12px"};
 

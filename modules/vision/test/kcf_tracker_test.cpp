@@ -679,3 +679,30 @@ TEST(KcfTracker, Person9ReportsLostWhileAbsentAndRecoversWithinTenFrames) {
 
 }  // namespace
 }  // namespace skytrack::vision
+
+namespace skytrack::vision {
+namespace {
+
+// bench --variant: a YAML variant over a built-in one, registered beside the built-in trackers.
+TEST(KcfTracker, RegistersAVariantFromYamlOverItsBase) {
+  TrackerRegistry r;
+  register_kcf_trackers(r);
+  const YAML::Node doc = YAML::Load("name: kcf-test\nbase: kcf-onboard\nparams: {appearance_check: true}\n");
+  ASSERT_TRUE(register_kcf_variant(r, doc, "test.yaml").ok());
+  auto t = r.create("kcf-test");
+  ASSERT_TRUE(t.ok());
+  const auto* kcf = dynamic_cast<const KcfTracker*>(t->get());
+  ASSERT_NE(kcf, nullptr);
+  EXPECT_TRUE(kcf->params().appearance_check);
+  EXPECT_EQ(kcf->params().redetect_confirm_frames, 3);  // from kcf-onboard
+  EXPECT_FALSE(register_kcf_variant(r, doc, "test.yaml").ok());  // the name is taken
+  const auto bad_base = register_kcf_variant(r, YAML::Load("name: x\nbase: nope\nparams: {}\n"), "x.yaml");
+  ASSERT_FALSE(bad_base.ok());
+  EXPECT_NE(bad_base.error().message.find("nope"), std::string::npos);
+  const auto bad_key = register_kcf_variant(r, YAML::Load("name: y\nparams: {no_such_key: 1}\n"), "y.yaml");
+  ASSERT_FALSE(bad_key.ok());
+  EXPECT_NE(bad_key.error().message.find("no_such_key"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace skytrack::vision

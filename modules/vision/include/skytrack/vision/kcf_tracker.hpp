@@ -170,8 +170,9 @@ class KcfTracker final : public Tracker {
 // confirmation, wider search, scale filter and motion detector at 15 Hz), `kcf-no-evidence` (kcf
 // without the colour occlusion check) and `kcf-paper`, the ablation baseline: the paper's KCF (fHOG
 // only, cosine window, no scale, search at the last position only) with seed 000's loss detection
-// and re-detection by plain frame differencing (no camera-motion compensation). Each takes a
-// KcfParams YAML map over its variant's parameters.
+// and re-detection by plain frame differencing (no camera-motion compensation); `kcf-robust` (kcf
+// with issue 18's appearance check, appearance_verifier.hpp). Each takes a KcfParams YAML map over
+// its variant's parameters.
 void register_kcf_trackers(TrackerRegistry& registry);
 
 // Registers one more KCF variant from a YAML document like those of modules/vision/config/ (name,
