@@ -57,7 +57,7 @@ struct TrackOptions {
   std::string input;           // video file, image folder, camera index or stream URL; empty: the built-in fixture
   std::string roi;             // "x,y,w,h" in pixels of the start frame
   bool select = false;         // draw the RoI with the mouse
-  std::string tracker = "kcf";
+  std::string tracker = "kcf-robust";  // issue 18: the recommended tracker (docs/BENCHMARKS.md)
   std::string tracker_config;  // YAML map of tracker parameters
   std::string output = "out/track";
   std::string groundtruth;     // groundtruth_rect.txt (or Anti-UAV JSON) to score against

@@ -154,12 +154,12 @@ TEST_F(Cli, DefaultRunTracksTheFixtureClip) {
   EXPECT_CONTAINS(r.out, "end-to-end");
 }
 
-TEST_F(Cli, DefaultTrackerIsKcf) {
-  if (("\n" + run("trackers").out).find("\nkcf\t") == std::string::npos)
-    GTEST_SKIP() << "tracker 'kcf' is not registered in this build yet";
+TEST_F(Cli, DefaultTrackerIsKcfRobust) {
+  if (("\n" + run("trackers").out).find("\nkcf-robust\t") == std::string::npos)
+    GTEST_SKIP() << "tracker 'kcf-robust' is not registered in this build yet";
   const auto r = run("track --quiet --max-frames 5 --no-video --output " + out("o"));
   ASSERT_EQ(r.rc, 0) << r.err;
-  EXPECT_EQ(nlohmann::json::parse(read_text(dir_ / "o/summary.json"))["tracker"], "kcf");
+  EXPECT_EQ(nlohmann::json::parse(read_text(dir_ / "o/summary.json"))["tracker"], "kcf-robust");
 }
 
 TEST_F(Cli, StartAndMaxFrames) {
