@@ -59,6 +59,15 @@
 // target re-acquired half behind a tree does not let the filter settle on the tree, at the price of
 // false losses after re-detections on the real sequences, hence on only in kcf-onboard): an occluder coming in lowers both, spray or a change of light around the target
 // only its colours.
+// Appearance check (issue 18, appearance_check; kcf-robust): a small target on textured ground can
+// leave the filter on the ground it learnt, with a confident peak. A grey template of the target,
+// learnt on frames the check did not doubt, is compared with the found box and with the 8 boxes
+// around it (appearance_verifier.hpp); under appearance_uncertain_factor times the running average of
+// that similarity the status is uncertain, and neither the template nor the average learns. Optional
+// rules, off in kcf-robust: a hold (nothing learns), a loss after appearance_frames frames under
+// appearance_lost_factor, and a gate on re-detection candidates. Two more options for small and
+// turning targets, off in every variant: a minimum window in pixels (min_window_px) and an
+// aspect-ratio filter (aspect_adaptation: a second DSST filter whose samples trade width for height).
 // Intervals: what runs less often than every frame (the scale filter, the moving-object detector
 // while lost) is given an interval in seconds, which the tracker turns into a whole number of frames
 // k = floor(interval x rate + 1e-6), at least 1, at the frame rate it measures from the timestamps
