@@ -59,6 +59,15 @@
 // target re-acquired half behind a tree does not let the filter settle on the tree, at the price of
 // false losses after re-detections on the real sequences, hence on only in kcf-onboard): an occluder coming in lowers both, spray or a change of light around the target
 // only its colours.
+// Appearance check (issue 18, appearance_check; kcf-robust): a small target on textured ground can
+// leave the filter on the ground it learnt, with a confident peak. A grey template of the target,
+// learnt on frames the check did not doubt, is compared with the found box and with the 8 boxes
+// around it (appearance_verifier.hpp); under appearance_uncertain_factor times the running average of
+// that similarity the status is uncertain, and neither the template nor the average learns. Optional
+// rules, off in kcf-robust: a hold (nothing learns), a loss after appearance_frames frames under
+// appearance_lost_factor, and a gate on re-detection candidates. Two more options for small and
+// turning targets, off in every variant: a minimum window in pixels (min_window_px) and an
+// aspect-ratio filter (aspect_adaptation: a second DSST filter whose samples trade width for height).
 // Intervals: what runs less often than every frame (the scale filter, the moving-object detector
 // while lost) is given an interval in seconds, which the tracker turns into a whole number of frames
 // k = floor(interval x rate + 1e-6), at least 1, at the frame rate it measures from the timestamps
@@ -79,6 +88,7 @@
 #include <optional>
 #include <string>
 
+#include "skytrack/vision/appearance_verifier.hpp"
 #include "skytrack/vision/colour_model.hpp"
 #include "skytrack/vision/correlation_filter.hpp"
 #include "skytrack/vision/kcf_params.hpp"
@@ -117,6 +127,8 @@ class KcfTracker final : public Tracker {
   [[nodiscard]] Duration frame_period() const { return frame_period_; }
   // Motion detection of the last frame while lost (empty otherwise): for inspection and tests.
   [[nodiscard]] const detection::MotionDetection& last_motion() const { return redetector_.motion(); }
+  // The appearance check's similarity of the last tracked box (nullopt: off, or it did not apply).
+  [[nodiscard]] std::optional<double> appearance_similarity() const { return similarity_; }
 
  private:
   // The translation search while tracking: the last position, where the velocity puts the target, and
@@ -125,6 +137,7 @@ class KcfTracker final : public Tracker {
   // One lost frame: scores the re-detector's candidates; true when one is confirmed (out then tracks).
   bool redetect(const cv::Mat& frame, const TrackHint& prior, TrackOutput& out);
   [[nodiscard]] cv::Rect2d box_at(cv::Point2d centre, double scale) const;
+  [[nodiscard]] cv::Size2d size_at(double scale) const;  // the box's size at scale (and the current aspect)
   [[nodiscard]] double visible_fraction(const cv::Rect2d& box, cv::Size image) const;
   // An interval in seconds as a whole number of frames at the measured frame rate (see "Intervals").
   [[nodiscard]] int frames_in(double interval_s) const;
@@ -134,15 +147,21 @@ class KcfTracker final : public Tracker {
   // The parts, each with its own reason to change.
   CorrelationFilter filter_;   // where the target is, near a given position
   ScaleFilter scale_filter_;   // how big it is
+  ScaleFilter aspect_filter_{ScaleFilterParams{}, true, true};  // its aspect ratio (aspect_adaptation)
   LossMonitor loss_;           // whether it is still there (tracking, uncertain, lost)
   Redetector redetector_;      // where to look for it while lost, and when to believe a find
   ColourModel colour_model_;   // verifies re-detection candidates (colour_model.hpp)
   ColourEvidence evidence_model_;  // target colours against the surroundings (occlusion evidence)
+  AppearanceVerifier verifier_;    // checks the filter's answer against a stored template (appearance_check)
+  int low_similarity_frames_ = 0;  // tracked frames in a row under appearance_lost_factor x similarity_average_
+  std::optional<double> similarity_;  // of the last tracked box
+  double similarity_average_ = 0.0;   // running average of the similarity on frames it did not doubt (peak_average_rate; 0: none yet)
 
   bool initialised_ = false;
   cv::Size2d target0_px_;       // target size at init
   cv::Point2d centre_px_;       // target centre
   double scale_ = 1.0;          // size / initial size
+  double aspect_ = 1.0;         // sqrt of aspect ratio / initial one: width x this, height / this (aspect_adaptation)
   double min_scale_ = 0.0, max_scale_ = 0.0;
   cv::Rect2d last_box_px_;      // last box while tracking (reported while lost)
   int scale_phase_ = 0;         // tracked frames since the scale filter last ran
@@ -160,8 +179,15 @@ class KcfTracker final : public Tracker {
 // confirmation, wider search, scale filter and motion detector at 15 Hz), `kcf-no-evidence` (kcf
 // without the colour occlusion check) and `kcf-paper`, the ablation baseline: the paper's KCF (fHOG
 // only, cosine window, no scale, search at the last position only) with seed 000's loss detection
-// and re-detection by plain frame differencing (no camera-motion compensation). Each takes a
-// KcfParams YAML map over its variant's parameters.
+// and re-detection by plain frame differencing (no camera-motion compensation); `kcf-robust` (kcf
+// with issue 18's appearance check, appearance_verifier.hpp). Each takes a KcfParams YAML map over
+// its variant's parameters.
 void register_kcf_trackers(TrackerRegistry& registry);
+
+// Registers one more KCF variant from a YAML document like those of modules/vision/config/ (name,
+// optional description, params), whose optional `base` names the built-in variant its params go
+// over (default kcf). For parameter studies (`skytrack bench --variant FILE`). source names the
+// document in errors. Errors: a missing name or params, an unknown base, bad parameters, a name taken.
+Status register_kcf_variant(TrackerRegistry& registry, const YAML::Node& doc, const std::string& source);
 
 }  // namespace skytrack::vision
