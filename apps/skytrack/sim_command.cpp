@@ -116,6 +116,9 @@ void draw_frame(cv::Mat& image, const sim::SimFrame& f, const pipeline::FrameOut
   if (out) {
     info.output = out->track;
     info.note = std::string("mode ") + control::to_string(mode) + (out->phase == pipeline::TrackPhase::kLost ? ", re-detecting" : "");
+    if (out->phase == pipeline::TrackPhase::kLost && out->lost_stage != control::LostStage::kNone)
+      info.note += std::string(" (") + control::to_string(out->lost_stage) + ")";
+    if (out->false_lock.fired) info.note += std::string(", FALSE LOCK: ") + pipeline::to_string(out->false_lock.reason);
     if (out->relative) info.note += ", d " + format_number("%.1f", out->relative->distance_m) + " m";
   } else {
     info.output.status = vision::TrackStatus::kLost;

@@ -4,6 +4,7 @@ skytrack_add_module(NAME control
     src/gimbal_controller.cpp
     src/tracking_strategy.cpp
     src/following_controller.cpp
+    src/lost_behaviour.cpp
     src/target_follower.cpp
   PUBLIC_DEPS skytrack::core skytrack::estimation Eigen3::Eigen
 )
@@ -14,5 +15,6 @@ skytrack_add_test(NAME control_test
     test/gimbal_controller_test.cpp
     test/tracking_strategy_test.cpp
     test/following_controller_test.cpp
+    test/lost_behaviour_test.cpp
     test/target_follower_test.cpp
   DEPS skytrack::control)

@@ -14,5 +14,5 @@ skytrack_add_test(NAME closed_loop_metrics_test
   DEPS skytrack::closed_loop)
 
 skytrack_add_test(NAME closed_loop_test
-  SOURCES test/closed_loop_test.cpp
+  SOURCES test/closed_loop_test.cpp test/false_lock_test.cpp
   DEPS skytrack::closed_loop skytrack::vision)

@@ -35,7 +35,8 @@ Pipeline::Pipeline(const PipelineParams& params, const PinholeCamera& camera, st
       tracker_(std::move(tracker)),
       gimbal_(std::move(gimbal)),
       imm_(std::move(imm)),
-      follower_(params.follower) {}
+      follower_(params.follower),
+      false_lock_(params.false_lock) {}
 
 Result<Pipeline> Pipeline::create(const PipelineParams& params, const PinholeCamera& camera,
                                   std::unique_ptr<vision::Tracker> tracker) {
@@ -118,6 +119,15 @@ Status Pipeline::select_target(const FrameInput& frame, const cv::Rect2d& box_px
   if (auto st = measure(frame, box_centre(box_px), 1.0, scratch); !st) return st;
   selection_height_px_.reset();
   if (scratch.measured) selection_height_px_ = projected_height_px(scratch.measured_p_world_m, frame.nav);
+  // The false-lock monitor's template: the target's colours as the operator selected it.
+  false_lock_.reset();
+  exclusion_.reset();
+  appearance_.reset();
+  appearance_.learn(frame.image, box_px, 1.0);
+  appearance_reference_ = appearance_.score(frame.image, box_px);
+  p_at_loss_m_.reset();
+  lost_stage_ = control::LostStage::kNone;
+  look_at_m_.reset();
   return ok_status();
 }
 
@@ -138,12 +148,16 @@ std::optional<double> Pipeline::projected_height_px(const Vec2& p_world_m, const
 }
 
 control::GimbalCommand Pipeline::point_at_prediction(Timestamp t_now, const NavState& nav_now) const {
-  control::GimbalCommand cmd;
-  if (!imm_.initialized()) return cmd;
+  if (!imm_.initialized()) return {};
   auto pred = imm_.predicted(t_now);
-  if (!pred) return cmd;
-  const Vec2 rel = pred->p_world_m() - nav_now.p_world_m;
-  const Vec3 rel_world(rel.x(), rel.y(), nav_now.altitude_m - params_.target_height_m);
+  if (!pred) return {};
+  return point_at(pred->p_world_m(), params_.target_height_m, nav_now);
+}
+
+control::GimbalCommand Pipeline::point_at(const Vec2& p_world_m, double height_m, const NavState& nav_now) const {
+  control::GimbalCommand cmd;
+  const Vec2 rel = p_world_m - nav_now.p_world_m;
+  const Vec3 rel_world(rel.x(), rel.y(), nav_now.altitude_m - height_m);
   const Mat3 R_world_base = params_.gimbal_stabilized ? Rz(nav_now.yaw_rad()) : nav_now.R_world_body();
   const Vec3 dir_base = R_world_base.transpose() * rel_world;
   const estimation::GimbalAngles want = estimation::pointing_angles(dir_base, nav_now.gimbal.yaw_rad);
@@ -155,7 +169,7 @@ control::GimbalCommand Pipeline::point_at_prediction(Timestamp t_now, const NavS
       std::clamp(params_.lost_gimbal_gain_1_s * cmd.error_rad.yaw_rad, -g.max_yaw_rate_rad_s(), g.max_yaw_rate_rad_s());
   cmd.pitch_rate_rad_s = std::clamp(params_.lost_gimbal_gain_1_s * cmd.error_rad.pitch_rad, -g.max_pitch_rate_rad_s(),
                                     g.max_pitch_rate_rad_s());
-  if (auto uv = project_to_image(pred->p_world_m(), params_.target_height_m, nav_now)) cmd.forecast_uv_px = *uv;
+  if (auto uv = project_to_image(p_world_m, height_m, nav_now)) cmd.forecast_uv_px = *uv;
   return cmd;
 }
 
@@ -164,7 +178,25 @@ control::GimbalCommand Pipeline::point_at_prediction(Timestamp t_now, const NavS
 // target that walked on behind an occluder comes out, not around the last position) and within which
 // radius; always, how big it is (the projected height at the predicted range, over that at the
 // selection), so that the tracker's scale stays true to the range.
-std::optional<vision::TrackHint> Pipeline::tracker_hint(const FrameInput& frame) const {
+std::optional<vision::TrackHint> Pipeline::tracker_hint(const FrameInput& frame, bool from_estimate) const {
+  std::optional<vision::TrackHint> hint = from_estimate ? estimate_hint(frame) : std::nullopt;
+  // A place rejected as a false lock, while its exclusion lasts: its ground disc, projected.
+  if (exclusion_ && frame.t_capture <= exclusion_->until) {
+    if (auto uv = project_to_image(exclusion_->p_world_m, params_.target_height_m, frame.nav)) {
+      double radius = 0.0;
+      for (const Vec2& d : {Vec2(1, 0), Vec2(-1, 0), Vec2(0, 1), Vec2(0, -1)})
+        if (auto e = project_to_image(exclusion_->p_world_m + params_.false_lock_exclusion_radius_m * d,
+                                      params_.target_height_m, frame.nav))
+          radius = std::max(radius, (*e - *uv).norm());
+      if (!hint) hint = vision::TrackHint{};
+      hint->exclude_centre_px = cv::Point2d(uv->x(), uv->y());
+      hint->exclude_radius_px = radius;
+    }
+  }
+  return hint;
+}
+
+std::optional<vision::TrackHint> Pipeline::estimate_hint(const FrameInput& frame) const {
   if (!estimate_recent(frame.t_capture)) return std::nullopt;
   auto pred = imm_.predicted(frame.t_capture);
   if (!pred) return std::nullopt;
@@ -210,15 +242,23 @@ Result<FrameOutput> Pipeline::process_frame(const FrameInput& frame, Timestamp t
   have_frame_ = true;
   last_frame_t_ = frame.t_capture;
 
-  const std::optional<vision::TrackHint> prior = params_.hint_tracker ? tracker_hint(frame) : std::nullopt;
+  const std::optional<vision::TrackHint> prior = tracker_hint(frame, params_.hint_tracker);
   auto track = tracker_->update(frame.image, frame.t_capture, prior);
   if (!track) return track.error();
   FrameOutput out;
   out.t_capture = frame.t_capture;
   out.track = *track;
+  out.lost_stage = lost_stage_;
 
-  const bool seen = track->status == vision::TrackStatus::kTracking ||
-                    (params_.use_uncertain && track->status == vision::TrackStatus::kUncertain);
+  bool seen = track->status == vision::TrackStatus::kTracking ||
+              (params_.use_uncertain && track->status == vision::TrackStatus::kUncertain);
+  if (seen && prior && prior->excludes(cv::Point2d(box_centre(track->box_px).x(), box_centre(track->box_px).y()))) {
+    // A re-acquisition on the place rejected as a false lock (a tracker that ignores the hint's zone):
+    // refused; the tracker searches on.
+    out.excluded = true;
+    seen = false;
+    tracker_->declare_lost(frame.t_capture);
+  }
   if (seen) {
     phase_ = TrackPhase::kTracking;
     const Vec2 uv = box_centre(track->box_px);
@@ -227,22 +267,79 @@ Result<FrameOutput> Pipeline::process_frame(const FrameInput& frame, Timestamp t
     const double noise = track->status == vision::TrackStatus::kTracking ? 1.0 : params_.uncertain_noise_factor;
     if (auto st = measure(frame, uv, noise, out); !st) return st.error();
     out.gimbal = gimbal_.update(control::GimbalMeasurement{frame.t_capture, uv, frame.nav.gimbal}, t_now, nav_now.gimbal);
-  } else if (track->status == vision::TrackStatus::kLost) {
-    if (phase_ != TrackPhase::kLost) {
-      phase_ = TrackPhase::kLost;
-      lost_since_ = frame.t_capture;
-      lost_since_last_measurement_ = true;
-    }
-    out.gimbal = gimbal_.hold();
-    if (params_.lost_gimbal == LostGimbal::kPredict && lost_for_s(t_now) <= params_.lost_predict_max_s &&
-        estimate_recent(t_now))
-      out.gimbal = point_at_prediction(t_now, nav_now);
+    check_false_lock(frame, *track, out);
+  } else if (track->status == vision::TrackStatus::kLost || out.excluded) {
+    on_lost_frame(frame, t_now, nav_now, out);
   } else {
     // Uncertain with use_uncertain off: no measurement, and not a loss either; the gimbal stops.
     out.gimbal = control::GimbalCommand{};
   }
   out.phase = phase_;
   return out;
+}
+
+void Pipeline::on_lost_frame(const FrameInput& frame, Timestamp t_now, const NavState& nav_now, FrameOutput& out) {
+  if (phase_ != TrackPhase::kLost) {
+    phase_ = TrackPhase::kLost;
+    lost_since_ = frame.t_capture;
+    lost_since_last_measurement_ = true;
+    // Where the search starts (lost_behaviour): the estimate at the loss.
+    p_at_loss_m_.reset();
+    if (estimate_recent(frame.t_capture)) {
+      if (auto pred = imm_.predicted(frame.t_capture)) {
+        p_at_loss_m_ = pred->p_world_m();
+        v_at_loss_m_s_ = pred->v_world_m_s();
+        loss_reference_age_s_ = std::max(0.0, to_seconds(frame.t_capture - last_measurement_t_));
+      }
+    }
+  }
+  out.gimbal = gimbal_.hold();
+  if (look_at_m_) {
+    out.gimbal = point_at(*look_at_m_, params_.target_height_m, nav_now);
+  } else if (params_.lost_gimbal == LostGimbal::kPredict && lost_for_s(t_now) <= params_.lost_predict_max_s &&
+             estimate_recent(t_now)) {
+    out.gimbal = point_at_prediction(t_now, nav_now);
+  }
+}
+
+std::optional<double> Pipeline::appearance_similarity(const FrameInput& frame, const cv::Rect2d& box_px) const {
+  if (appearance_.empty() || !(appearance_reference_ > 0.0)) return std::nullopt;
+  return appearance_.score(frame.image, box_px) / appearance_reference_;
+}
+
+void Pipeline::check_false_lock(const FrameInput& frame, const vision::TrackOutput& track, FrameOutput& out) {
+  if (!params_.false_lock.enabled) return;
+  out.appearance = appearance_similarity(frame, track.box_px);
+  FalseLockInput in;
+  in.t = frame.t_capture;
+  if (out.measured) in.p_world_m = out.measured_p_world_m;
+  if (imm_.initialized()) {
+    if (auto e = imm_.predicted(frame.t_capture)) in.v_world_est_m_s = e->v_world_m_s();
+  }
+  in.p_world_vehicle_m = frame.nav.p_world_m;
+  in.similarity = out.appearance;
+  in.image_error_px = out.image_error_px.norm();
+  out.false_lock = false_lock_.update(in);
+  if (!out.false_lock.fired) {
+    // The template follows the target's slow changes of look, from frames that match it well.
+    if (out.appearance && *out.appearance >= params_.appearance_update_min_similarity &&
+        track.status == vision::TrackStatus::kTracking && params_.appearance_rate > 0.0)
+      appearance_.learn(frame.image, track.box_px, params_.appearance_rate);
+    return;
+  }
+  // A false lock: the place is excluded, the tracker re-detects, the estimate of the false target goes,
+  // and the loss counts from now with the false spell's position as the last known one.
+  exclusion_ = Exclusion{out.false_lock.p_world_m, frame.t_capture + from_seconds(params_.false_lock_exclusion_s)};
+  tracker_->declare_lost(frame.t_capture);
+  imm_.reset();
+  out.measured = false;
+  phase_ = TrackPhase::kLost;
+  lost_since_ = frame.t_capture;
+  lost_since_last_measurement_ = true;
+  p_at_loss_m_ = out.false_lock.p_world_m;
+  v_at_loss_m_s_ = Vec2(0, 0);
+  loss_reference_age_s_ = out.false_lock.static_s;
+  out.gimbal = gimbal_.hold();
 }
 
 ControlOutput Pipeline::control(Timestamp t, const NavState& nav_now) {
@@ -259,9 +356,32 @@ ControlOutput Pipeline::control(Timestamp t, const NavState& nav_now) {
   }
   control::FollowerInput in;
   in.t = t;
-  const bool following_allowed =
+  bool following_allowed =
       phase_ == TrackPhase::kTracking ||
       (phase_ == TrackPhase::kLost && !params_.hover_when_lost && lost_for_s(t) <= params_.lost_predict_max_s);
+  // The lost-target behaviour (lost_behaviour.hpp); hover is seed 000's, as above.
+  std::optional<control::LostOutput> lost;
+  if (phase_ == TrackPhase::kLost && params_.lost_behaviour.mode == control::LostMode::kSearch) {
+    control::LostInput li;
+    li.lost_for_s = lost_for_s(t);
+    li.estimate_valid = out.estimate_valid;
+    li.p_world_at_loss_m = p_at_loss_m_;
+    li.v_world_at_loss_m_s = v_at_loss_m_s_;
+    li.reference_age_s = loss_reference_age_s_;
+    li.p_world_uav_m = nav_now.p_world_m;
+    li.uav_yaw_rad = nav_now.yaw_rad();
+    li.hold_altitude_m = params_.altitude_setpoint_m;
+    lost = control::lost_behaviour(li, params_.lost_behaviour, params_.follower.limits);
+    following_allowed = lost->follow_prediction;
+    lost_stage_ = lost->stage;
+    look_at_m_ = lost->look_at_world_m;
+    out.altitude_setpoint_m = lost->altitude_setpoint_m;
+    out.look_at_world_m = lost->look_at_world_m;
+  } else {
+    lost_stage_ = phase_ == TrackPhase::kLost ? control::LostStage::kHover : control::LostStage::kNone;
+    look_at_m_.reset();
+  }
+  out.lost_stage = lost_stage_;
   in.target_valid = out.estimate_valid && following_allowed;
   in.altitude_m = nav_now.altitude_m;
   in.p_world_uav_m = nav_now.p_world_m;
@@ -273,6 +393,7 @@ ControlOutput Pipeline::control(Timestamp t, const NavState& nav_now) {
     in.a_world_target_m_s2 = out.estimate.a_world_m_s2();
   }
   out.follower = follower_.update(in);
+  if (lost && !lost->follow_prediction) out.follower.command = lost->command;  // mode hold: the search's own set-points
   return out;
 }
 

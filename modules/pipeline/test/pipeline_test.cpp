@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <deque>
 
 namespace skytrack::pipeline {
@@ -37,6 +38,11 @@ class ScriptedTracker final : public vision::Tracker {
     if (hints_) hints_->push_back(prior.value_or(vision::TrackHint{}));  // the prior this frame came with (empty if none)
     return out;
   }
+  bool declare_lost(Timestamp /*t_capture*/) override {
+    ++declared_lost;
+    return true;
+  }
+  int declared_lost = 0;
 
  private:
   std::deque<TrackOutput>* script_;
@@ -82,7 +88,12 @@ struct Scene {
     return o;
   }
 
-  Result<Pipeline> make() { return Pipeline::create(params, camera, std::make_unique<ScriptedTracker>(&script, &hints)); }
+  Result<Pipeline> make() {
+    auto t = std::make_unique<ScriptedTracker>(&script, &hints);
+    tracker = t.get();
+    return Pipeline::create(params, camera, std::move(t));
+  }
+  ScriptedTracker* tracker = nullptr;  // owned by the pipeline made last
 
   // Image length of the target (a vertical segment from the ground to 2 x target_height_m) at p_world.
   [[nodiscard]] double height_px(const Vec2& p_world, const NavState& s) const {
@@ -282,6 +293,7 @@ TEST(Pipeline, HoldModeFreezesTheGimbalAndFollowModeKeepsFlyingWhenAsked) {
   Scene sc;
   sc.params.lost_gimbal = LostGimbal::kHold;
   sc.params.hover_when_lost = false;
+  sc.params.lost_behaviour.mode = control::LostMode::kHover;  // seed 000's hover, with its follow-on option
   auto p = sc.make();
   ASSERT_TRUE(p.ok());
   const Vec2 target(16.0, 0.0);
@@ -355,6 +367,84 @@ TEST(Pipeline, UncertainOutputsCanBeExcluded) {
   ASSERT_TRUE(out.ok());
   EXPECT_FALSE(out->measured);
   EXPECT_EQ(out->phase, TrackPhase::kTracking);
+}
+
+}  // namespace
+}  // namespace skytrack::pipeline
+
+namespace skytrack::pipeline {
+namespace {
+
+TEST(Pipeline, AStaticLockIsDroppedAndItsPlaceExcluded) {
+  // The tracker reports, with full confidence, a point that never moves (a tree it re-detected) while the
+  // vehicle hovers: after static_alone_s the monitor fires, the tracker is told, the estimate goes, and
+  // the next hints carry the place as an exclusion zone, which the pipeline enforces itself.
+  Scene sc;
+  sc.params.lost_behaviour.mode = control::LostMode::kHover;
+  auto p = sc.make();
+  ASSERT_TRUE(p.ok());
+  const Vec2 tree(8.0, 0.0);
+  const NavState s0 = sc.nav(0.0);
+  const Vec2 uv = *sc.pixel_of(tree, s0);
+  ASSERT_TRUE(p->select_target({at(0.0), sc.image, s0}, sc.box_at(uv).box_px).ok());
+  sc.script = {sc.box_at(uv)};
+  double fired_at = -1.0;
+  int k = 1;
+  for (; k < 30 * 30; ++k) {
+    const double t = k / 30.0;
+    auto out = p->process_frame({at(t), sc.image, sc.nav(t)}, at(t), sc.nav(t));
+    ASSERT_TRUE(out.ok());
+    if (out->false_lock.fired) {
+      fired_at = t;
+      EXPECT_EQ(out->phase, TrackPhase::kLost);
+      EXPECT_FALSE(out->measured);
+      EXPECT_NEAR(out->false_lock.p_world_m.x(), tree.x(), 0.05);
+      break;
+    }
+    EXPECT_EQ(out->phase, TrackPhase::kTracking) << "t " << t;
+  }
+  EXPECT_NEAR(fired_at, sc.params.false_lock.static_alone_s, 0.2);
+  EXPECT_EQ(sc.tracker->declared_lost, 1);
+  EXPECT_FALSE(p->estimator().initialized());
+  // The same box again: inside the zone the hint carried, refused.
+  const double t = (k + 1) / 30.0;
+  auto again = p->process_frame({at(t), sc.image, sc.nav(t)}, at(t), sc.nav(t));
+  ASSERT_TRUE(again.ok());
+  ASSERT_TRUE(sc.hints.back().exclude_centre_px.has_value());
+  EXPECT_NEAR(sc.hints.back().exclude_centre_px->x, uv.x(), 1.0);
+  EXPECT_NEAR(sc.hints.back().exclude_centre_px->y, uv.y(), 1.0);
+  EXPECT_GT(*sc.hints.back().exclude_radius_px, 5.0);
+  EXPECT_TRUE(again->excluded);
+  EXPECT_EQ(again->phase, TrackPhase::kLost);
+  EXPECT_EQ(sc.tracker->declared_lost, 2);
+  // A box well away from the zone is the target again.
+  sc.script = {sc.box_at(*sc.pixel_of(Vec2(8.0, 4.0), sc.nav(t)))};
+  const double t2 = t + 1.0 / 30.0;
+  auto elsewhere = p->process_frame({at(t2), sc.image, sc.nav(t2)}, at(t2), sc.nav(t2));
+  ASSERT_TRUE(elsewhere.ok());
+  EXPECT_FALSE(elsewhere->excluded);
+  EXPECT_EQ(elsewhere->phase, TrackPhase::kTracking);
+}
+
+TEST(Pipeline, AWalkingTargetNeverTripsTheMonitor) {
+  Scene sc;
+  auto p = sc.make();
+  ASSERT_TRUE(p.ok());
+  auto where = [](double t) {  // to and fro between 6 and 11 m north at 1 m/s, a 4 s pause after each 5 m
+    const double cycle = std::fmod(t, 9.0);
+    const double leg = std::min(cycle, 5.0);
+    const bool out = static_cast<int>(std::floor(t / 9.0)) % 2 == 0;
+    return Vec2(out ? 6.0 + leg : 11.0 - leg, 0.0);
+  };
+  ASSERT_TRUE(p->select_target({at(0.0), sc.image, sc.nav(0.0)}, sc.box_at(*sc.pixel_of(where(0.0), sc.nav(0.0))).box_px).ok());
+  for (int k = 1; k < 60 * 30; ++k) {
+    const double t = k / 30.0;
+    sc.script = {sc.box_at(*sc.pixel_of(where(t), sc.nav(t)))};
+    auto out = p->process_frame({at(t), sc.image, sc.nav(t)}, at(t), sc.nav(t));
+    ASSERT_TRUE(out.ok());
+    ASSERT_FALSE(out->false_lock.fired) << "t " << t;
+  }
+  EXPECT_EQ(sc.tracker->declared_lost, 0);
 }
 
 }  // namespace

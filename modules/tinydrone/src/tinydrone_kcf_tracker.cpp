@@ -219,6 +219,16 @@ Result<vision::TrackOutput> TinyDroneKcfTracker::update_lost(const cv::Mat& fram
   return out;
 }
 
+bool TinyDroneKcfTracker::declare_lost(Timestamp t_capture) {
+  if (!initialized_) return false;
+  if (kcf_ && !kcf_->declare_lost(t_capture)) return false;  // a KCF without re-detection could never re-acquire
+  lost_ = true;
+  lost_frames_ = 0;
+  kcf_lost_run_ = 0;
+  kcf_dissent_run_ = 0;
+  return true;
+}
+
 namespace {
 
 void add_variant(vision::TrackerRegistry& registry, const std::string& name, const std::string& description,

@@ -68,6 +68,8 @@ Status KcfTracker::init(const cv::Mat& frame, Timestamp t_capture, const cv::Rec
   frame_period_ = Duration(0);
   scale_phase_ = 0;
   velocity_px_ = {};
+  frame.copyTo(init_frame_);  // declare_lost() relearns from it
+  init_box_px_ = last_box_px_;
   initialised_ = true;
   return {};
 }
@@ -126,7 +128,8 @@ bool KcfTracker::redetect(const cv::Mat& frame, const TrackHint& prior, TrackOut
     const bool evidence_backed = evidence_checks && params_.redetect_evidence_pass > 0.0 &&
                                  evidence >= params_.redetect_evidence_pass * evidence_average;
     // The estimator's gate: a window far outside where the prediction can be is not the target.
-    const bool in_gate = !prior.centre_px || !prior.radius_px || cv::norm(d.centre_px - *prior.centre_px) <= *prior.radius_px;
+    const bool in_gate = (!prior.centre_px || !prior.radius_px || cv::norm(d.centre_px - *prior.centre_px) <= *prior.radius_px) &&
+                         !prior.excludes(d.centre_px);  // a place the caller rejected (declare_lost)
     const bool qualifies = in_gate && d.psr >= params_.redetect_min_psr && visible_fraction(box, frame.size()) >= params_.min_visible_fraction &&
                            (params_.redetect_colour_factor <= 0.0 || evidence_backed ||
                             colour_model_.score(frame, box) >= params_.redetect_colour_factor * colour_score_average_) &&
@@ -266,6 +269,29 @@ Result<TrackOutput> KcfTracker::update(const cv::Mat& frame, Timestamp t_capture
     if (auto s = redetector_.remember(frame); !s) return s.error();
   }
   return out;
+}
+
+// The caller's false-lock verdict (Tracker::declare_lost). The models learnt the false target while it
+// was followed, so they are learnt again from the selection frame; then the loss is as one of the
+// tracker's own: frozen model, re-detection from the next frame on, starting at the last position.
+bool KcfTracker::declare_lost(Timestamp /*t_capture*/) {
+  if (!initialised_ || !params_.redetection) return false;
+  const cv::Point2d c0(init_box_px_.x + init_box_px_.width / 2.0, init_box_px_.y + init_box_px_.height / 2.0);
+  filter_.init(init_frame_, c0, target0_px_);
+  if (params_.scale_adaptation) {
+    scale_filter_ = ScaleFilter(params_.scale, params_.grey_hog);
+    scale_filter_.init(init_frame_, c0, target0_px_);
+  }
+  colour_model_.reset();
+  colour_model_.learn(init_frame_, init_box_px_, 1.0);
+  colour_score_average_ = colour_model_.score(init_frame_, init_box_px_);
+  evidence_model_.reset();
+  evidence_model_.learn(init_frame_, init_box_px_, 1.0);
+  loss_.reset(evidence_model_.evidence(init_frame_, init_box_px_));
+  loss_.declare_lost();
+  redetector_.start(centre_px_);
+  velocity_px_ = {};
+  return true;
 }
 
 int KcfTracker::frames_in(double interval_s) const {

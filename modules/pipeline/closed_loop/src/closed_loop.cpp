@@ -144,6 +144,14 @@ void SimRecorder::on_frame(const onboard::FrameEvent& e) {
     r.box_px = o->track.box_px;
     r.measured = o->measured;
     r.correct = output_on_target(r, evaluation_);
+    r.false_lock = o->false_lock.fired ? o->false_lock.reason : pipeline::FalseLockReason::kNone;
+    r.false_lock_refused = o->excluded;
+    if (o->false_lock.fired) {
+      // Was the monitor right? The box before the verdict, scored as if tracking.
+      FrameRecord as_tracked = r;
+      as_tracked.phase = pipeline::TrackPhase::kTracking;
+      r.false_lock_on_target = output_on_target(as_tracked, evaluation_);
+    }
   }
 }
 
@@ -173,6 +181,8 @@ void SimRecorder::on_control(const onboard::ControlEvent& e) {
     c.v_world_target_est_m_s = co->estimate.v_world_m_s();
     c.estimated_distance_m = co->follower.relative.distance_m;
     c.command = co->follower.command;
+    c.lost_stage = co->lost_stage;
+    c.altitude_setpoint_m = co->altitude_setpoint_m;
   }
   control_.push_back(c);
 }

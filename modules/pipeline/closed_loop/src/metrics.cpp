@@ -50,6 +50,11 @@ RunMetrics compute_metrics(const std::vector<FrameRecord>& frames, const std::ve
       if (on_target) ++t.n_td;
     }
     if (f.phase == pipeline::TrackPhase::kTracking && !on_target) ++t.false_tracked;
+    if (f.false_lock != pipeline::FalseLockReason::kNone) {
+      ++m.false_lock_events;
+      if (f.false_lock_on_target) ++m.false_lock_false_alarms;
+    }
+    if (f.false_lock_refused) ++m.false_lock_refused_frames;
   }
   m.target_in_view_fraction = after > 0 ? static_cast<double>(in_view) / after : 0.0;
   m.table_i.accuracy = m.table_i.n_t > 0 ? static_cast<double>(m.table_i.n_td) / m.table_i.n_t : 0.0;
@@ -92,13 +97,14 @@ RunMetrics compute_metrics(const std::vector<FrameRecord>& frames, const std::ve
 
   // Control steps.
   double dist_sq = 0, pos_sq = 0, rel_sq = 0, vel_sq = 0, dest_sq = 0, dsum = 0;
-  int64_t n_active = 0, n_est = 0, n_obs = 0, n_fol = 0, n_hold = 0;
+  int64_t n_active = 0, n_est = 0, n_obs = 0, n_fol = 0, n_hold = 0, n_await = 0;
   m.min_distance_m = std::numeric_limits<double>::infinity();
   m.max_distance_m = 0.0;
   const ControlRecord* prev = nullptr;
   for (const ControlRecord& c : control) {
     if (!c.active) continue;
     ++n_active;
+    if (c.lost_stage == control::LostStage::kAwaitOperator) ++n_await;
     const double e = excursion_from_band(c.true_distance_m, c.true_band);
     dist_sq += e * e;
     dsum += c.true_distance_m;
@@ -141,6 +147,7 @@ RunMetrics compute_metrics(const std::vector<FrameRecord>& frames, const std::ve
     m.observing_fraction = static_cast<double>(n_obs) / n_active;
     m.following_fraction = static_cast<double>(n_fol) / n_active;
     m.hold_fraction = static_cast<double>(n_hold) / n_active;
+    m.await_operator_fraction = static_cast<double>(n_await) / n_active;
   }
   if (!control.empty()) m.duration_s = control.back().t_s - control.front().t_s;
   return m;

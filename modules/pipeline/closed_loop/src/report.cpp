@@ -28,7 +28,8 @@ const std::vector<std::string>& aggregated_keys() {
       "target_in_view_fraction", "frames_tracked_fraction", "following_distance_rmse_m", "target_position_rmse_m",
       "target_velocity_rmse_m_s", "occlusions", "reacquired_occlusions", "command_total_variation", "realtime_factor",
       "realtime_factor_cpu", "yaw_rate_total_variation_rad_s", "relative_position_rmse_m", "distance_estimate_rmse_m", "mean_distance_m",
-      "lost_fraction", "observing_fraction", "following_fraction", "hold_fraction"};
+      "lost_fraction", "observing_fraction", "following_fraction", "hold_fraction", "false_lock_events",
+      "false_lock_false_alarms", "await_operator_fraction"};
   return keys;
 }
 
@@ -38,7 +39,7 @@ Status write_control_csv(const fs::path& path, const std::vector<ControlRecord>&
   std::ostringstream f;
   f << "t_s,active,phase,mode,uav_n,uav_e,uav_yaw_deg,uav_alt_m,uav_vn,uav_ve,target_n,target_e,target_vn,target_ve,"
        "est_valid,est_n,est_e,est_vn,est_ve,nav_n,nav_e,true_d_m,est_d_m,d_min_m,d_max_m,cmd_vx,cmd_vy,"
-       "cmd_yaw_rate_deg_s,gimbal_pitch_deg,gimbal_yaw_deg\n";
+       "cmd_yaw_rate_deg_s,gimbal_pitch_deg,gimbal_yaw_deg,lost_stage,altitude_setpoint_m\n";
   f << std::setprecision(6) << std::fixed;
   for (const auto& c : rows) {
     f << c.t_s << ',' << (c.active ? 1 : 0) << ',' << pipeline::to_string(c.phase) << ',' << mode_name(c.mode) << ','
@@ -50,7 +51,7 @@ Status write_control_csv(const fs::path& path, const std::vector<ControlRecord>&
       << c.p_world_uav_nav_m.y() << ',' << c.true_distance_m << ',' << c.estimated_distance_m << ','
       << c.true_band.d_min_m << ',' << c.true_band.d_max_m << ',' << c.command.vx_m_s << ',' << c.command.vy_m_s << ','
       << rad_to_deg(c.command.yaw_rate_rad_s) << ',' << rad_to_deg(c.gimbal_pitch_rad) << ','
-      << rad_to_deg(c.gimbal_yaw_rad) << '\n';
+      << rad_to_deg(c.gimbal_yaw_rad) << ',' << control::to_string(c.lost_stage) << ',' << c.altitude_setpoint_m << '\n';
   }
   return io::write_file_atomic(path.string(), f.str());
 }
@@ -58,7 +59,7 @@ Status write_control_csv(const fs::path& path, const std::vector<ControlRecord>&
 Status write_frames_csv(const fs::path& path, const std::vector<FrameRecord>& rows) {
   std::ostringstream f;
   f << "index,t_capture_s,t_delivered_s,dropped,processed,phase,status,confidence,box_x,box_y,box_w,box_h,"
-       "truth_x,truth_y,truth_w,truth_h,truth_cu,truth_cv,truth_in_view,visible_fraction,measured,correct\n";
+       "truth_x,truth_y,truth_w,truth_h,truth_cu,truth_cv,truth_in_view,visible_fraction,measured,correct,false_lock\n";
   f << std::setprecision(4) << std::fixed;
   for (const auto& r : rows) {
     f << r.index << ',' << r.t_capture_s << ',' << r.t_delivered_s << ',' << (r.dropped ? 1 : 0) << ','
@@ -66,7 +67,8 @@ Status write_frames_csv(const fs::path& path, const std::vector<FrameRecord>& ro
       << r.confidence << ',' << r.box_px.x << ',' << r.box_px.y << ',' << r.box_px.width << ',' << r.box_px.height << ','
       << r.truth_box_px.x << ',' << r.truth_box_px.y << ',' << r.truth_box_px.width << ',' << r.truth_box_px.height
       << ',' << r.truth_center_px.x() << ',' << r.truth_center_px.y() << ',' << (r.target_center_in_image ? 1 : 0)
-      << ',' << r.visible_fraction << ',' << (r.measured ? 1 : 0) << ',' << (r.correct ? 1 : 0) << '\n';
+      << ',' << r.visible_fraction << ',' << (r.measured ? 1 : 0) << ',' << (r.correct ? 1 : 0) << ','
+      << (r.false_lock_refused ? "refused" : pipeline::to_string(r.false_lock)) << '\n';
   }
   return io::write_file_atomic(path.string(), f.str());
 }
@@ -97,6 +99,10 @@ nlohmann::json metrics_json(const RunMetrics& m) {
   j["hold_fraction"] = m.hold_fraction;
   j["frames_captured"] = m.frames_captured;
   j["frames_dropped"] = m.frames_dropped;
+  j["false_lock_events"] = m.false_lock_events;
+  j["false_lock_false_alarms"] = m.false_lock_false_alarms;
+  j["false_lock_refused_frames"] = m.false_lock_refused_frames;
+  j["await_operator_fraction"] = m.await_operator_fraction;
   j["duration_s"] = m.duration_s;
   j["table_i"] = {{"n_s", m.table_i.n_s},
                   {"n_t", m.table_i.n_t},
@@ -124,7 +130,8 @@ std::string human_summary(const RunResult& r) {
      << format_number("%.2f", m.relative_position_rmse_m) << " m), velocity RMSE "
      << format_number("%.2f", m.target_velocity_rmse_m_s) << " m/s\n  modes: observing " << format_number("%.0f", 100 * m.observing_fraction)
      << " %, following " << format_number("%.0f", 100 * m.following_fraction) << " %, hover " << format_number("%.0f", 100 * m.hold_fraction)
-     << " %; command total variation " << format_number("%.1f", m.command_total_variation) << " m/s; "
+     << " %; false locks caught " << m.false_lock_events << " (false alarms " << m.false_lock_false_alarms
+     << "), awaiting the operator " << format_number("%.0f", 100 * m.await_operator_fraction) << " %; command total variation " << format_number("%.1f", m.command_total_variation) << " m/s; "
      << format_number("%.1f", m.realtime_factor) << "x real time (" << format_number("%.1f", m.realtime_factor_cpu) << "x by CPU time)\n";
   return os.str();
 }
@@ -218,6 +225,15 @@ nlohmann::json aggregate_json(const std::vector<nlohmann::json>& runs) {
   agg["all_occlusions_reacquired"] = occ == reocc;
   agg["occlusions_total"] = occ;
   agg["reacquired_occlusions_total"] = reocc;
+  int64_t fl = 0, fa = 0, failed = 0;
+  for (const auto& r : runs) {
+    fl += r["false_lock_events"].get<int64_t>();
+    fa += r["false_lock_false_alarms"].get<int64_t>();
+    if (r["target_in_view_fraction"].get<double>() < 0.98) ++failed;
+  }
+  agg["false_lock_events_total"] = fl;
+  agg["false_lock_false_alarms_total"] = fa;
+  agg["runs_in_view_below_0_98"] = failed;
   agg["table_i"] = {{"n_s", n_s}, {"n_t", n_t}, {"n_td", n_td}, {"accuracy", n_t > 0 ? double(n_td) / n_t : 0.0}};
   return agg;
 }
@@ -229,7 +245,9 @@ std::string aggregate_summary(const nlohmann::json& agg, int runs, uint64_t firs
      << " % mean (" << format_number("%.1f", 100 * agg["target_in_view_fraction"]["min"].get<double>())
      << " % min), Table I accuracy " << format_number("%.1f", 100 * agg["table_i"]["accuracy"].get<double>())
      << " %, occlusions re-acquired " << agg["reacquired_occlusions_total"].get<int64_t>() << "/"
-     << agg["occlusions_total"].get<int64_t>() << ", following-distance RMSE "
+     << agg["occlusions_total"].get<int64_t>() << ", runs in view < 98 %: " << agg["runs_in_view_below_0_98"].get<int64_t>()
+     << ", false locks caught " << agg["false_lock_events_total"].get<int64_t>() << " (false alarms "
+     << agg["false_lock_false_alarms_total"].get<int64_t>() << "), following-distance RMSE "
      << format_number("%.2f", agg["following_distance_rmse_m"]["mean"].get<double>()) << " m mean, target position RMSE "
      << format_number("%.2f", agg["target_position_rmse_m"]["mean"].get<double>()) << " m mean, command total variation "
      << format_number("%.1f", agg["command_total_variation"]["mean"].get<double>()) << " m/s mean, "

@@ -103,22 +103,34 @@ TEST(ClosedLoop, TheSameSeedGivesTheSameRun) {
 }
 
 TEST(ClosedLoop, AFullOcclusionIsBridgedAndTheTargetReacquired) {
-  auto r = run_closed_loop(lateral_passage(), 3, ClosedLoopParams{}, make_kcf());
-  ASSERT_TRUE(r.ok()) << r.error().describe();
-  const RunMetrics& m = r->metrics;
-  EXPECT_GE(m.occlusions, 1);
-  EXPECT_EQ(m.reacquired_occlusions, m.occlusions);
-  // The vehicle hovered while the target was lost.
-  bool hovered = false;
-  for (const ControlRecord& c : r->control)
-    if (c.phase == pipeline::TrackPhase::kLost) {
-      hovered = true;
-      EXPECT_EQ(c.mode, control::TrackingMode::kHold);
-      EXPECT_EQ(c.command.vx_m_s, 0.0);
-      EXPECT_EQ(c.command.vy_m_s, 0.0);
-    }
-  EXPECT_TRUE(hovered);
-  EXPECT_GE(m.target_in_view_fraction, 0.9);
+  // Seed 000's hover (lost_behaviour.mode hover) and the default lost-target behaviour.
+  for (const control::LostMode mode : {control::LostMode::kHover, control::LostMode::kSearch}) {
+    ClosedLoopParams params;
+    params.pipeline.lost_behaviour.mode = mode;
+    auto r = run_closed_loop(lateral_passage(), 3, params, make_kcf());
+    ASSERT_TRUE(r.ok()) << r.error().describe();
+    const RunMetrics& m = r->metrics;
+    EXPECT_GE(m.occlusions, 1);
+    EXPECT_EQ(m.reacquired_occlusions, m.occlusions);
+    // Hover: the vehicle hovered while the target was lost. Search: for hover_s, then it climbed.
+    bool hovered = false, climbed = false;
+    for (const ControlRecord& c : r->control)
+      if (c.phase == pipeline::TrackPhase::kLost) {
+        if (c.lost_stage == control::LostStage::kHover) {
+          hovered = true;
+          EXPECT_EQ(c.mode, control::TrackingMode::kHold);
+          EXPECT_EQ(c.command.vx_m_s, 0.0);
+          EXPECT_EQ(c.command.vy_m_s, 0.0);
+        } else {
+          EXPECT_EQ(mode, control::LostMode::kSearch);
+          EXPECT_GT(c.altitude_setpoint_m, 5.0 + params.pipeline.lost_behaviour.climb_m - 1e-9);
+          climbed = true;
+        }
+      }
+    EXPECT_TRUE(hovered);
+    if (mode == control::LostMode::kHover) EXPECT_FALSE(climbed);
+    EXPECT_GE(m.target_in_view_fraction, 0.9);
+  }
 }
 
 TEST(ClosedLoop, TheTruthTrackerRunsTheControlLoopWithoutImages) {

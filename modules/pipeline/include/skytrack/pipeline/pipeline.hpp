@@ -23,6 +23,19 @@
 // predicts (projected_height_px at the prediction over that at the selection), which keeps a tracker's
 // scale from growing onto the ground around a small target.
 //
+// False locks (issue 18 item 5, ours; false_lock_monitor.hpp): each frame the tracker reports the target
+// in, the located position, the IMM-EKF's speed, the box's colours against a template stored at the
+// selection (vision::ColourModel, refreshed on frames that match it well) and the image error go to the
+// FalseLockMonitor. When it fires, the tracker is told (Tracker::declare_lost), the IMM-EKF forgets the
+// false target, and the place becomes an exclusion zone (false_lock_exclusion_radius_m on the ground, for
+// false_lock_exclusion_s) that every later hint carries into the image (TrackHint::exclude_*) and that the
+// pipeline enforces itself: a re-acquisition inside it is refused (declare_lost again).
+//
+// Lost-target behaviour (issue 18 item 6; control/lost_behaviour.hpp): `lost_behaviour.mode: hover` is seed
+// 000's hover (with hover_when_lost and lost_gimbal as before); `search` hovers for hover_s, follows the
+// prediction, climbs, sweeps the camera over where the target can be, then holds and awaits the operator
+// (FrameOutput/ControlOutput::lost_stage). The gimbal points at the search's look-at point while searching.
+//
 // Pure: plain structs in and out, no clock, no I/O, no threads. The caller (an adapter: the simulator's
 // closed loop, an autopilot link) keeps time, feeds frames in capture order with the vehicle state at
 // their capture time (NavFilter::state_at), sends the gimbal rates after each frame and the vehicle
@@ -38,13 +51,16 @@
 #include <opencv2/core.hpp>
 
 #include "skytrack/control/gimbal_controller.hpp"
+#include "skytrack/control/lost_behaviour.hpp"
 #include "skytrack/control/target_follower.hpp"
 #include "skytrack/core/camera.hpp"
 #include "skytrack/core/result.hpp"
 #include "skytrack/core/time.hpp"
 #include "skytrack/estimation/geolocation.hpp"
 #include "skytrack/estimation/imm_ekf.hpp"
+#include "skytrack/pipeline/false_lock_monitor.hpp"
 #include "skytrack/pipeline/nav_filter.hpp"
+#include "skytrack/vision/colour_model.hpp"
 #include "skytrack/vision/tracker.hpp"
 
 namespace skytrack::pipeline {
@@ -83,6 +99,12 @@ struct PipelineParams {
   bool hint_tracker = true;           // give the tracker the predicted position (while lost) and size (always) in each frame (ours)
   double redetect_gate_sigma = 1.5;   // while lost, the position hint's radius: the prediction's ellipse at this many sigma, projected (0: none); ours, tuned
   double redetect_gate_min_m = 1.5;   // ... widened to at least this on the ground; m (ours)
+  FalseLockParams false_lock;         // the false-lock monitor (false_lock_monitor.hpp)
+  double false_lock_exclusion_radius_m = 2.0;  // a rejected place is excluded within this on the ground; m (ours)
+  double false_lock_exclusion_s = 30.0;        // ... for this long; s (ours)
+  double appearance_rate = 0.02;               // the colour template learns frames matching it this well ...
+  double appearance_update_min_similarity = 0.85;  // ... (similarity over the selection's) at this rate (ours)
+  control::LostBehaviourParams lost_behaviour;  // what the vehicle does while lost (control/lost_behaviour.hpp)
   template <class V>
   void visit(V& v) {
     v.section("geolocation", geolocation);
@@ -106,6 +128,12 @@ struct PipelineParams {
     v.field("hint_tracker", hint_tracker);
     v.field("redetect_gate_sigma", redetect_gate_sigma, 0.0, 100.0);
     v.field("redetect_gate_min_m", redetect_gate_min_m, 0.0, 1e4);
+    v.section("false_lock", false_lock);
+    v.field("false_lock_exclusion_radius_m", false_lock_exclusion_radius_m, 0.0, 1e4);
+    v.field("false_lock_exclusion_s", false_lock_exclusion_s, 0.0, 1e6);
+    v.field("appearance_rate", appearance_rate, 0.0, 1.0);
+    v.field("appearance_update_min_similarity", appearance_update_min_similarity, 0.0, 10.0);
+    v.section("lost_behaviour", lost_behaviour);
   }
 };
 
@@ -126,6 +154,10 @@ struct FrameOutput {
   Vec2 measured_p_world_m{0, 0};          // the located target in the world, when measured
   Vec2 image_error_px{0, 0};              // box centre minus principal point, when the target is seen
   control::GimbalCommand gimbal;          // gimbal rates to apply from now on
+  FalseLockVerdict false_lock;            // the false-lock monitor on this frame (fired: the tracker was told)
+  bool excluded = false;                  // the tracker re-acquired inside an exclusion zone: refused, lost
+  std::optional<double> appearance;       // the box's colour similarity to the template (over the selection's)
+  control::LostStage lost_stage = control::LostStage::kNone;  // of the last control step (kNone: not lost)
 };
 
 struct ControlOutput {
@@ -135,6 +167,9 @@ struct ControlOutput {
   estimation::TargetEstimate estimate;    // predicted to t (when valid)
   control::FollowerOutput follower;       // mode, saturated command, band, relative state, errors
   double altitude_setpoint_m = 5.0;       // height to hold
+  control::LostStage lost_stage = control::LostStage::kNone;  // the lost-target behaviour's stage (kAwaitOperator:
+                                          // the search is over, the operator is asked to select the target again)
+  std::optional<Vec2> look_at_world_m;    // searching: where the camera looks
 };
 
 class Pipeline {
@@ -167,10 +202,19 @@ class Pipeline {
   [[nodiscard]] estimation::GeolocationInput geolocation_input(const NavState& nav, const Vec2& uv_px) const;
   // Gimbal rates that point at the predicted target (lost_gimbal = predict).
   [[nodiscard]] control::GimbalCommand point_at_prediction(Timestamp t_now, const NavState& nav_now) const;
+  // Gimbal rates that point at a world point, height_m above the ground.
+  [[nodiscard]] control::GimbalCommand point_at(const Vec2& p_world_m, double height_m, const NavState& nav_now) const;
+  // The frame is lost (the tracker's word, or a refused or rejected lock): phase, gimbal.
+  void on_lost_frame(const FrameInput& frame, Timestamp t_now, const NavState& nav_now, FrameOutput& out);
+  // The false-lock monitor on a frame the target was reported in; acts when it fires.
+  void check_false_lock(const FrameInput& frame, const vision::TrackOutput& track, FrameOutput& out);
+  [[nodiscard]] std::optional<double> appearance_similarity(const FrameInput& frame, const cv::Rect2d& box_px) const;
   // The world point p_world_m, height_m above the ground, in the image of a camera at nav; none behind it.
   [[nodiscard]] std::optional<Vec2> project_to_image(const Vec2& p_world_m, double height_m, const NavState& nav) const;
-  // The tracker's hint for this frame (see the header comment); none without a recent estimate.
-  [[nodiscard]] std::optional<vision::TrackHint> tracker_hint(const FrameInput& frame) const;
+  // The tracker's hint for this frame (see the header comment): from the estimate (when from_estimate and
+  // it is recent) and the exclusion zone of a rejected false lock (while it lasts); none without either.
+  [[nodiscard]] std::optional<vision::TrackHint> tracker_hint(const FrameInput& frame, bool from_estimate) const;
+  [[nodiscard]] std::optional<vision::TrackHint> estimate_hint(const FrameInput& frame) const;
   // Image length of a vertical target (ground to 2 x target_height_m) standing at p_world_m, px.
   [[nodiscard]] std::optional<double> projected_height_px(const Vec2& p_world_m, const NavState& nav) const;
   [[nodiscard]] bool estimate_recent(Timestamp t) const;
@@ -188,6 +232,21 @@ class Pipeline {
   Timestamp last_frame_t_;
   Timestamp last_measurement_t_;
   Timestamp lost_since_;
+  // False locks.
+  FalseLockMonitor false_lock_;
+  vision::ColourModel appearance_;             // the target's colours, from the selection
+  double appearance_reference_ = 0.0;          // the template's score on the selection box
+  struct Exclusion {
+    Vec2 p_world_m{0, 0};
+    Timestamp until;
+  };
+  std::optional<Exclusion> exclusion_;
+  // Lost-target behaviour: the estimate at the loss, and how old the position was then.
+  std::optional<Vec2> p_at_loss_m_;
+  Vec2 v_at_loss_m_s_{0, 0};
+  double loss_reference_age_s_ = 0.0;
+  control::LostStage lost_stage_ = control::LostStage::kNone;
+  std::optional<Vec2> look_at_m_;
 };
 
 }  // namespace skytrack::pipeline

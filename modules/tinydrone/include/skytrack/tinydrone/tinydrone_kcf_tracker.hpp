@@ -104,6 +104,9 @@ class TinyDroneKcfTracker final : public vision::Tracker {
   Result<vision::TrackOutput> update(const cv::Mat& frame, Timestamp t_capture,
                                       const std::optional<vision::TrackHint>& prior = std::nullopt) override;
   [[nodiscard]] cv::Mat response_map() const override { return kcf_ ? kcf_->response_map() : cv::Mat(); }
+  // The caller's false-lock verdict: the framework goes lost and searches (update_lost), its KCF
+  // relearns the target and re-detects (KcfTracker::declare_lost). False before init().
+  bool declare_lost(Timestamp t_capture) override;
 
   [[nodiscard]] const KcfFrameworkTrace& last_trace() const { return trace_; }
   [[nodiscard]] bool lost() const { return lost_; }

@@ -104,6 +104,11 @@ class KcfTracker final : public Tracker {
   // (cols/2, rows/2) is the window's centre; the peak is at the found position. While lost: the
   // response of the best re-detection candidate.
   [[nodiscard]] cv::Mat response_map() const override;
+  // The pipeline's false-lock verdict: relearns the target from the selection frame (its models followed
+  // the false target for as long as the caller took to notice) and re-detects from the next frame on, as
+  // after a loss; re-detection candidates inside the hint's exclusion zone are refused. False (nothing
+  // done) before init() or with redetection off.
+  bool declare_lost(Timestamp t_capture) override;
 
   [[nodiscard]] const KcfParams& params() const { return params_; }
   [[nodiscard]] double scale() const { return scale_; }          // current size / initial size
@@ -152,6 +157,9 @@ class KcfTracker final : public Tracker {
   Duration frame_period_{0};          // shortest gap between two of those frames since init (0: none yet)
   cv::Mat best_sample_;               // spectra of the best detection of this frame (train_on_detection_sample)
   cv::Mat response_, best_response_;  // the reported response (response_map), and the best of a search
+  // declare_lost(): the selection frame and box, to relearn the target from.
+  cv::Mat init_frame_;
+  cv::Rect2d init_box_px_;
 };
 
 // Registers the KCF variants, each a named parameter set in a YAML file of modules/vision/config/

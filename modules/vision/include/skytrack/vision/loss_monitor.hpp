@@ -41,6 +41,11 @@ class LossMonitor {
   LossVerdict assess(double peak, double evidence, double visible_fraction);
   // The re-detector accepted a candidate with response peak `peak`: tracking again.
   void reacquired(double peak);
+  // The caller rejected what the tracker follows (Tracker::declare_lost): lost, as after a loss of its own.
+  void declare_lost() {
+    lost_ = true;
+    low_evidence_frames_ = 0;
+  }
 
   [[nodiscard]] bool lost() const { return lost_; }
   // The colour checks apply: they are on and the evidence average shows the target's colours.

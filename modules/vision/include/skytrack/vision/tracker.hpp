@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <functional>
 #include <map>
 #include <memory>
@@ -46,6 +47,13 @@ struct TrackHint {
   std::optional<cv::Point2d> centre_px;  // where the target's box centre is expected, image px
   std::optional<double> scale;           // its expected size over its size at init (from the range), > 0
   std::optional<double> radius_px;       // with centre_px: the target is within this distance of it, image px
+  // A place the caller rejected (a false lock: pipeline/false_lock_monitor.hpp): a re-detection must not
+  // re-acquire within exclude_radius_px of exclude_centre_px, image px. Both or neither.
+  std::optional<cv::Point2d> exclude_centre_px;
+  std::optional<double> exclude_radius_px;
+  [[nodiscard]] bool excludes(const cv::Point2d& p) const {
+    return exclude_centre_px && exclude_radius_px && std::hypot(p.x - exclude_centre_px->x, p.y - exclude_centre_px->y) <= *exclude_radius_px;
+  }
 };
 
 class Tracker {
@@ -63,6 +71,11 @@ class Tracker {
   // so that the call reads the same through the base class and through a concrete tracker.
   virtual Result<TrackOutput> update(const cv::Mat& frame, Timestamp t_capture,
                                      const std::optional<TrackHint>& prior = std::nullopt) = 0;
+  // The caller's word that what the tracker follows is not the target (the pipeline's false-lock monitor):
+  // from the next frame on the tracker searches for the target as after a loss of its own (status lost
+  // until it re-acquires; hints' exclusion zones keep it off the rejected place). Returns true when the
+  // tracker did so; false when it cannot re-detect (the default): the caller then must not trust its boxes.
+  virtual bool declare_lost(Timestamp /*t_capture*/) { return false; }
   // The last correlation response map (CV_32F, in feature cells, peak at the found position), for
   // trackers that have one; empty otherwise.
   [[nodiscard]] virtual cv::Mat response_map() const { return {}; }

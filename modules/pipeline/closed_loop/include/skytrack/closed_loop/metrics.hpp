@@ -18,6 +18,8 @@
 //                              reappear_visible_fraction
 //   reacquired_occlusions      occlusions after whose end the tracker is correct again within reacquire_timeout_s
 //   reacquisition_time_s       for each re-acquired occlusion, end of occlusion to the first correct frame
+//   false_lock_events          frames the pipeline's false-lock monitor fired on (false_lock_false_alarms: with
+//                              the box centre on the true target, i.e. the monitor was wrong)
 //   command_total_variation    sum over control steps of |v_k - v_(k-1)| of the horizontal velocity command, m/s
 //                              (seed 000 Fig. 9(b): the smoother law has the smaller total variation)
 
@@ -71,6 +73,11 @@ struct FrameRecord {
   cv::Rect2d box_px;
   bool measured = false;
   bool correct = false;                      // reports the target with its box centre on it
+  // The false-lock monitor (pipeline/false_lock_monitor.hpp): fired on this frame (the reason), or a
+  // re-acquisition inside an exclusion zone was refused.
+  pipeline::FalseLockReason false_lock = pipeline::FalseLockReason::kNone;
+  bool false_lock_refused = false;
+  bool false_lock_on_target = false;         // fired while the box centre was on the true target (a false alarm)
 };
 
 // One control step.
@@ -97,6 +104,8 @@ struct ControlRecord {
   Vec2 v_world_target_est_m_s{0, 0};
   double estimated_distance_m = 0.0;         // d the follower used
   control::VelocityCommand command;
+  control::LostStage lost_stage = control::LostStage::kNone;  // the lost-target behaviour's stage
+  double altitude_setpoint_m = 0.0;
 };
 
 struct TableIRow {       // seed 000 Table I
@@ -129,6 +138,10 @@ struct RunMetrics {
   double lost_fraction = 0.0;                  // processed frames in the lost phase
   double observing_fraction = 0.0, following_fraction = 0.0, hold_fraction = 0.0;  // control steps per mode
   int64_t frames_captured = 0, frames_dropped = 0;
+  int false_lock_events = 0;                   // frames the false-lock monitor fired on
+  int false_lock_false_alarms = 0;             // ... with the box on the true target
+  int64_t false_lock_refused_frames = 0;       // re-acquisitions refused inside an exclusion zone
+  double await_operator_fraction = 0.0;        // control steps in the lost behaviour's await-operator stage
   TableIRow table_i;
 };
 
