@@ -25,12 +25,13 @@ LostOutput lost_behaviour(const LostInput& in, const LostBehaviourParams& p, con
     out.stage = LostStage::kHover;
     return out;
   }
-  out.altitude_setpoint_m = in.hold_altitude_m + p.climb_m;
   if (t < p.predict_s && in.estimate_valid) {
     out.stage = LostStage::kPredict;
     out.follow_prediction = true;
     return out;
   }
+  // Beyond the prediction: climb to widen the view (seed 002), for the search and while awaiting the operator.
+  out.altitude_setpoint_m = in.hold_altitude_m + p.climb_m;
   if (t >= p.search_s || !in.p_world_at_loss_m) {
     out.stage = LostStage::kAwaitOperator;
     return out;

@@ -11,7 +11,7 @@ namespace {
 LostInput at(double t_s) {
   LostInput in;
   in.lost_for_s = t_s;
-  in.estimate_valid = t_s < 10.0;
+  in.estimate_valid = t_s < 12.0;
   in.p_world_at_loss_m = Vec2(20, 0);
   in.v_world_at_loss_m_s = Vec2(1, 0);
   in.p_world_uav_m = Vec2(0, 0);
@@ -19,9 +19,9 @@ LostInput at(double t_s) {
   return in;
 }
 
-TEST(LostBehaviour, HoverIsSeed000sForEver) {
+TEST(LostBehaviour, HoverIsSeed000sForEverAndTheDefault) {
   LostBehaviourParams p;
-  p.mode = LostMode::kHover;
+  EXPECT_EQ(p.mode, LostMode::kHover);
   for (double t : {0.0, 3.0, 30.0, 1000.0}) {
     const LostOutput o = lost_behaviour(at(t), p, VehicleLimits{});
     EXPECT_EQ(o.stage, LostStage::kHover);
@@ -34,18 +34,19 @@ TEST(LostBehaviour, HoverIsSeed000sForEver) {
 }
 
 TEST(LostBehaviour, SearchGoesThroughItsStagesInOrder) {
-  const LostBehaviourParams p;  // hover 1.5 s, predict to 6 s, search to 60 s
+  LostBehaviourParams p;  // hover 1.5 s, predict to 10 s, search to 60 s
+  p.mode = LostMode::kSearch;
   EXPECT_EQ(lost_behaviour(at(0.5), p, {}).stage, LostStage::kHover);
   const LostOutput predict = lost_behaviour(at(3.0), p, {});
   EXPECT_EQ(predict.stage, LostStage::kPredict);
   EXPECT_TRUE(predict.follow_prediction);
-  EXPECT_EQ(predict.altitude_setpoint_m, 5.0 + p.climb_m);  // seed 002's climb
+  EXPECT_EQ(predict.altitude_setpoint_m, 5.0);  // at the hold height while the prediction is followed
   const LostOutput search = lost_behaviour(at(20.0), p, {});
   EXPECT_EQ(search.stage, LostStage::kSearch);
-  EXPECT_EQ(search.altitude_setpoint_m, 10.0);
+  EXPECT_EQ(search.altitude_setpoint_m, 5.0 + p.climb_m);  // seed 002's climb
   ASSERT_TRUE(search.look_at_world_m);
   // The centre: the estimate at the loss carried on for predict_s; the look-at point within the reach.
-  EXPECT_NEAR(search.search_centre_m.x(), 26.0, 1e-9);
+  EXPECT_NEAR(search.search_centre_m.x(), 30.0, 1e-9);
   EXPECT_LE((*search.look_at_world_m - search.search_centre_m).norm(), search.search_radius_m + 1e-9);
   EXPECT_NEAR(search.search_radius_m, std::min(p.max_look_radius_m, 1.8 * 20.0), 1e-9);
   // Towards the centre (north, the vehicle faces north): forward, at the approach speed.
@@ -58,7 +59,8 @@ TEST(LostBehaviour, SearchGoesThroughItsStagesInOrder) {
 }
 
 TEST(LostBehaviour, TheSweepCirclesTheCentreAndTheVehicleFacesIt) {
-  const LostBehaviourParams p;
+  LostBehaviourParams p;
+  p.mode = LostMode::kSearch;
   double min_angle = 10, max_angle = -10;
   for (double t = p.predict_s; t < p.predict_s + p.sweep_period_s; t += 0.1) {
     const LostOutput o = lost_behaviour(at(t), p, {});
@@ -74,9 +76,11 @@ TEST(LostBehaviour, TheSweepCirclesTheCentreAndTheVehicleFacesIt) {
 }
 
 TEST(LostBehaviour, WithoutAnEstimateAtTheLossItAsksTheOperator) {
-  LostInput in = at(8.0);
+  LostInput in = at(12.0);
   in.p_world_at_loss_m.reset();
-  EXPECT_EQ(lost_behaviour(in, LostBehaviourParams{}, {}).stage, LostStage::kAwaitOperator);
+  LostBehaviourParams p;
+  p.mode = LostMode::kSearch;
+  EXPECT_EQ(lost_behaviour(in, p, {}).stage, LostStage::kAwaitOperator);
 }
 
 }  // namespace

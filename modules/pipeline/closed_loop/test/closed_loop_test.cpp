@@ -123,8 +123,10 @@ TEST(ClosedLoop, AFullOcclusionIsBridgedAndTheTargetReacquired) {
           EXPECT_EQ(c.command.vy_m_s, 0.0);
         } else {
           EXPECT_EQ(mode, control::LostMode::kSearch);
-          EXPECT_GT(c.altitude_setpoint_m, 5.0 + params.pipeline.lost_behaviour.climb_m - 1e-9);
-          climbed = true;
+          if (c.lost_stage == control::LostStage::kSearch || c.lost_stage == control::LostStage::kAwaitOperator) {
+            EXPECT_GT(c.altitude_setpoint_m, 5.0 + params.pipeline.lost_behaviour.climb_m - 1e-9);
+            climbed = true;
+          }
         }
       }
     EXPECT_TRUE(hovered);

@@ -59,29 +59,52 @@ sim::Scenario no_render(double duration_s) {
   return sc;
 }
 
-TEST(ClosedLoopFalseLock, AStaticLockIsCaughtAndThePersonReacquired) {
-  constexpr double kLockAt = 8.0;
-  double declared_at_s = -1.0;
+// One scripted false lock from kLockAt s under the given lost-target behaviour. Returns the run; the time of
+// the verdict in declared_at_s (negative: never).
+Result<RunResult> run_ghost_lock(control::LostMode mode, double lock_at_s, double& declared_at_s) {
   TrackerChoice choice;
   choice.needs_images = false;
-  choice.make = [&](const FrameTruthSource& truth) -> Result<std::unique_ptr<vision::Tracker>> {
+  choice.make = [&declared_at_s, lock_at_s](const FrameTruthSource& truth) -> Result<std::unique_ptr<vision::Tracker>> {
     return std::unique_ptr<vision::Tracker>(
-        std::make_unique<GhostLockTracker>(dynamic_cast<const LockstepSimulation&>(truth), kLockAt, &declared_at_s));
+        std::make_unique<GhostLockTracker>(dynamic_cast<const LockstepSimulation&>(truth), lock_at_s, &declared_at_s));
   };
-  const ClosedLoopParams params;
-  auto r = run_closed_loop(no_render(60.0), 3, params, choice);
-  ASSERT_TRUE(r.ok()) << r.error().describe();
-  // Caught: at most the monitor's static_alone_s (plus a second for the estimator's speed to settle).
-  ASSERT_GT(declared_at_s, kLockAt) << "the monitor never fired";
-  EXPECT_LE(declared_at_s, kLockAt + params.pipeline.false_lock.static_alone_s + 1.0);
-  int fired = 0, false_alarms = 0;
-  for (const FrameRecord& f : r->frames) {
-    if (f.false_lock != pipeline::FalseLockReason::kNone) ++fired;
-    if (f.false_lock_on_target) ++false_alarms;
+  ClosedLoopParams params;
+  params.pipeline.lost_behaviour.mode = mode;
+  declared_at_s = -1.0;
+  return run_closed_loop(no_render(60.0), 3, params, choice);
+}
+
+TEST(ClosedLoopFalseLock, AStaticLockIsCaughtAndNeverReportedAfterwards) {
+  // The default (seed 000's hover while lost): caught in bounded time, with no false alarm, and from the
+  // verdict on the pipeline never again reports the ghost as the target.
+  constexpr double kLockAt = 8.0;
+  const ClosedLoopParams defaults;
+  for (const control::LostMode mode : {control::LostMode::kHover, control::LostMode::kSearch}) {
+    double declared_at_s = -1.0;
+    auto r = run_ghost_lock(mode, kLockAt, declared_at_s);
+    ASSERT_TRUE(r.ok()) << r.error().describe();
+    // Caught: at most the monitor's static_alone_s (plus a second for the estimator's speed to settle).
+    ASSERT_GT(declared_at_s, kLockAt) << "the monitor never fired";
+    EXPECT_LE(declared_at_s, kLockAt + defaults.pipeline.false_lock.static_alone_s + 1.0);
+    int fired = 0, false_alarms = 0, wrong_after = 0;
+    for (const FrameRecord& f : r->frames) {
+      if (f.false_lock != pipeline::FalseLockReason::kNone) ++fired;
+      if (f.false_lock_on_target) ++false_alarms;
+      if (f.processed && f.t_capture_s > declared_at_s && f.phase == pipeline::TrackPhase::kTracking && !f.correct) ++wrong_after;
+    }
+    EXPECT_EQ(fired, 1);
+    EXPECT_EQ(false_alarms, 0);
+    EXPECT_EQ(r->metrics.false_lock_events, 1);
+    EXPECT_EQ(wrong_after, 0);
   }
-  EXPECT_EQ(fired, 1);
-  EXPECT_EQ(false_alarms, 0);
-  EXPECT_EQ(r->metrics.false_lock_events, 1);
+}
+
+TEST(ClosedLoopFalseLock, WithTheSearchThePersonIsReacquired) {
+  constexpr double kLockAt = 8.0;
+  double declared_at_s = -1.0;
+  auto r = run_ghost_lock(control::LostMode::kSearch, kLockAt, declared_at_s);
+  ASSERT_TRUE(r.ok()) << r.error().describe();
+  ASSERT_GT(declared_at_s, kLockAt);
   // The person is back: correct frames within 15 s of the verdict, and the last 10 s mostly on target.
   double back_at = -1.0;
   int late = 0, late_correct = 0;

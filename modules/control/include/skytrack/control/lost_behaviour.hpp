@@ -8,8 +8,8 @@
 //           visible, then the drone takes the operator's help"), as a sequence of stages timed from the loss:
 //             [0, hover_s)          hover, as seed 000 (most losses are re-detected in place within 1 s);
 //             [hover_s, predict_s)  follow the estimator's prediction (the following law on the IMM-EKF's
-//                                   prediction, while it is recent), climbing by climb_m;
-//             [predict_s, search_s) search where the target can be: the vehicle climbs to climb_m, moves
+//                                   prediction, while it is recent; the gimbal keeps pointing at it);
+//             [predict_s, search_s) search where the target can be: the vehicle climbs by climb_m, moves
 //                                   towards the search centre (the estimate at the loss, carried on with its
 //                                   velocity for at most predict_s) at approach_speed_m_s until it is within
 //                                   approach_stop_m of it, and the camera looks at a point that sweeps
@@ -36,11 +36,13 @@ enum class LostStage { kNone, kHover, kPredict, kSearch, kAwaitOperator };
 const char* to_string(LostStage s);  // "none", "hover", "predict", "search", "await_operator"
 
 struct LostBehaviourParams {
-  LostMode mode = LostMode::kSearch;      // hover: seed 000; search: the sequence above (default chosen on seeds 21-40)
+  LostMode mode = LostMode::kHover;       // hover: seed 000; search: the sequence above. Hover stays the default: on
+                                          // the development seeds 21-40 search gained nothing (docs/BENCHMARKS.md)
   double hover_s = 1.5;                   // hover this long first; s (ours)
-  double predict_s = 6.0;                 // follow the prediction until this long after the loss; s (ours)
+  double predict_s = 10.0;                // follow the prediction until this long after the loss; s (ours: the IMM-EKF's
+                                          // max_gap_s; 6 s lost seeds 1 and 1001 to an early sweep, see docs/BENCHMARKS.md)
   double search_s = 60.0;                 // search until this long after the loss, then await the operator; s (ours)
-  double climb_m = 5.0;                   // climb by this above the hold height from hover_s on; m (seed 002)
+  double climb_m = 5.0;                   // climb by this above the hold height from predict_s on; m (seed 002)
   double target_max_speed_m_s = 1.8;      // how fast the target can walk away (the default scenario's 1.8); m/s
   double min_look_radius_m = 2.0;         // the sweep's radius at least; m (ours)
   double max_look_radius_m = 25.0;        // ... and at most; m (ours)

@@ -31,9 +31,9 @@
 // false_lock_exclusion_s) that every later hint carries into the image (TrackHint::exclude_*) and that the
 // pipeline enforces itself: a re-acquisition inside it is refused (declare_lost again).
 //
-// Lost-target behaviour (issue 18 item 6; control/lost_behaviour.hpp): `lost_behaviour.mode: hover` is seed
-// 000's hover (with hover_when_lost and lost_gimbal as before); `search` hovers for hover_s, follows the
-// prediction, climbs, sweeps the camera over where the target can be, then holds and awaits the operator
+// Lost-target behaviour (issue 18 item 6; control/lost_behaviour.hpp): `lost_behaviour.mode: hover` (the
+// default) is seed 000's hover (with hover_when_lost and lost_gimbal as before); `search` hovers for hover_s, follows the
+// prediction while it is recent, climbs, sweeps the camera over where the target can be, then holds and awaits the operator
 // (FrameOutput/ControlOutput::lost_stage). The gimbal points at the search's look-at point while searching.
 //
 // Pure: plain structs in and out, no clock, no I/O, no threads. The caller (an adapter: the simulator's
