@@ -420,7 +420,7 @@ TEST(KcfTracker, PositionHintCentresTheSearchWhileLost) {
     EXPECT_EQ(kcf.update(frame(1), next_t())->status, TrackStatus::kLost);
     for (int k = 0; k < 5; ++k) {
       const auto prior =
-          with_hint ? std::optional<TrackHint>(TrackHint{cv::Point2d(300 + 18 + 6, 160 + 15 - 4), std::nullopt, radius_px}) : std::nullopt;
+          with_hint ? std::optional<TrackHint>(TrackHint{cv::Point2d(300 + 18 + 6, 160 + 15 - 4), std::nullopt, radius_px, std::nullopt, std::nullopt}) : std::nullopt;
       auto r = kcf.update(frame(2), next_t(), prior);
       if (r->status != TrackStatus::kLost) return iou(r->box_px, cv::Rect2d(300, 160, 36, 30));
     }
@@ -675,6 +675,35 @@ TEST(KcfTracker, Person9ReportsLostWhileAbsentAndRecoversWithinTenFrames) {
   }
   ASSERT_GE(back_at, 0) << "not back on the target within 10 frames of its return";
   EXPECT_LE(back_at - (last_absent + 1), 10);
+}
+
+
+// Tracker::declare_lost (issue 18 item 5, the pipeline's false-lock verdict): the tracker re-detects from the
+// next frame on, never inside the hint's exclusion zone, and re-acquires the target where it is allowed to.
+TEST(KcfTracker, DeclaredLostItRedetectsButNotInsideTheExclusionZone) {
+  const cv::Rect box(180, 130, 40, 32);
+  const cv::Mat base = scene_with_object({400, 300}, box, 12);
+  KcfTracker kcf;
+  EXPECT_FALSE(kcf.declare_lost(next_t()));  // nothing to drop before init
+  ASSERT_TRUE(kcf.init(base, next_t(), box).ok());
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(kcf.update(base, next_t()).ok());
+  ASSERT_TRUE(kcf.declare_lost(next_t()));
+  EXPECT_TRUE(kcf.lost());
+  TrackHint hint;
+  hint.exclude_centre_px = centre_of(box);
+  hint.exclude_radius_px = 30.0;
+  for (int k = 0; k < 10; ++k) {
+    auto r = kcf.update(base, next_t(), hint);
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->status, TrackStatus::kLost) << "frame " << k;
+  }
+  bool back = false;
+  for (int k = 0; k < 10 && !back; ++k) {
+    auto r = kcf.update(base, next_t());
+    ASSERT_TRUE(r.ok());
+    back = r->status != TrackStatus::kLost && cv::norm(centre_of(r->box_px) - centre_of(box)) < 3.0;
+  }
+  EXPECT_TRUE(back);
 }
 
 }  // namespace

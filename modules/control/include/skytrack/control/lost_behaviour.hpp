@@ -36,8 +36,8 @@ enum class LostStage { kNone, kHover, kPredict, kSearch, kAwaitOperator };
 const char* to_string(LostStage s);  // "none", "hover", "predict", "search", "await_operator"
 
 struct LostBehaviourParams {
-  LostMode mode = LostMode::kHover;       // hover: seed 000; search: the sequence above. Hover stays the default: on
-                                          // the development seeds 21-40 search gained nothing (docs/BENCHMARKS.md)
+  LostMode mode = LostMode::kHover;       // hover: seed 000; search: the sequence above. Hover stays the default: search
+                                          // gained one failed run on seeds 21-40 and cost two of 1-20 (docs/BENCHMARKS.md)
   double hover_s = 1.5;                   // hover this long first; s (ours)
   double predict_s = 10.0;                // follow the prediction until this long after the loss; s (ours: the IMM-EKF's
                                           // max_gap_s; 6 s lost seeds 1 and 1001 to an early sweep, see docs/BENCHMARKS.md)
