@@ -130,7 +130,9 @@ TEST(ClosedLoop, AFullOcclusionIsBridgedAndTheTargetReacquired) {
         }
       }
     EXPECT_TRUE(hovered);
-    if (mode == control::LostMode::kHover) EXPECT_FALSE(climbed);
+    if (mode == control::LostMode::kHover) {
+      EXPECT_FALSE(climbed);
+    }
     EXPECT_GE(m.target_in_view_fraction, 0.9);
   }
 }
