@@ -43,6 +43,11 @@ class LossMonitor {
   void reacquired(double peak);
   // Lost for a reason the monitor does not see itself (the appearance check, appearance_verifier.hpp).
   void lose() { lost_ = true; }
+  // The caller rejected what the tracker follows (Tracker::declare_lost): lost, as after a loss of its own.
+  void declare_lost() {
+    lost_ = true;
+    low_evidence_frames_ = 0;
+  }
 
   [[nodiscard]] bool lost() const { return lost_; }
   // The colour checks apply: they are on and the evidence average shows the target's colours.
