@@ -14,5 +14,7 @@ skytrack_add_fuzzer(NAME scenario_yaml
   DEPS skytrack::core yaml-cpp)
 target_include_directories(fuzz_scenario_yaml PRIVATE ${PROJECT_SOURCE_DIR}/modules/sim/include)
 
+skytrack_add_fuzzer(NAME camera_calibration SOURCES camera_calibration_fuzz.cpp DEPS skytrack::core)
+
 get_property(fuzzers GLOBAL PROPERTY SKYTRACK_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${fuzzers})

@@ -122,21 +122,49 @@ Result<PinholeCamera> from_matrices(const std::string& path, int w, int h, const
   return cam;
 }
 
+// An OpenCV matrix node is checked before cv::read sees it: OpenCV 4.6 sizes the matrix from rows and
+// cols without checking them, so a missing or wild "cols" asks for gigabytes (found by fuzzing).
+Status check_opencv_matrix(const cv::FileNode& n, const std::string& path, const char* key) {
+  if (n.empty() || n.isNone()) return {};  // absent: the callers say what is missing
+  if (!n.isMap()) return make_error(ErrorCode::kParseError, path + ": '" + key + "' is not an !!opencv-matrix");
+  const cv::FileNode rows = n["rows"];
+  const cv::FileNode cols = n["cols"];
+  const cv::FileNode data = n["data"];
+  if (!rows.isInt() || !cols.isInt() || !n["dt"].isString() || !data.isSeq())
+    return make_error(ErrorCode::kParseError, path + ": '" + key + "' needs integer rows and cols, a dt and a data list");
+  const int r = static_cast<int>(rows);
+  const int c = static_cast<int>(cols);
+  if (r < 1 || c < 1 || r > 16 || c > 16 || static_cast<std::size_t>(r * c) != data.size())
+    return make_error(ErrorCode::kParseError, path + ": '" + key + "' is " + std::to_string(r) + " x " + std::to_string(c) +
+                                                  " with " + std::to_string(data.size()) + " values");
+  return {};
+}
+
 Result<PinholeCamera> load_opencv(const std::string& path) {
   cv::FileStorage fs;
   try {
     if (!fs.open(path, cv::FileStorage::READ)) return make_error(ErrorCode::kParseError, path + ": OpenCV cannot open it as a calibration file");
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {  // cv::Exception, and std::length_error from OpenCV 4.6's parser (fuzzing)
     return make_error(ErrorCode::kParseError, path + ": " + e.what());
   }
   cv::Mat K, D;
-  fs["camera_matrix"] >> K;
-  fs["distortion_coefficients"] >> D;
-  if (K.empty()) return make_error(ErrorCode::kParseError, path + ": missing key 'camera_matrix'");
   int w = 0, h = 0;
-  fs["image_width"] >> w;
-  fs["image_height"] >> h;
+  // Reading a malformed node (a matrix without its dt, a string where a number goes) throws
+  // cv::Exception: found by fuzz/camera_calibration_fuzz.cpp.
+  try {
+    for (const char* key : {"camera_matrix", "distortion_coefficients"})
+      if (auto st = check_opencv_matrix(fs[key], path, key); !st) return st.error();
+    fs["camera_matrix"] >> K;
+    fs["distortion_coefficients"] >> D;
+    fs["image_width"] >> w;
+    fs["image_height"] >> h;
+  } catch (const std::exception& e) {
+    return make_error(ErrorCode::kParseError, path + ": malformed calibration value: " + e.what());
+  }
+  if (K.empty()) return make_error(ErrorCode::kParseError, path + ": missing key 'camera_matrix'");
   if (w <= 0 || h <= 0) return make_error(ErrorCode::kParseError, path + ": missing or invalid 'image_width'/'image_height'");
+  if (K.channels() != 1 || (!D.empty() && D.channels() != 1))
+    return make_error(ErrorCode::kParseError, path + ": 'camera_matrix' and 'distortion_coefficients' must have one channel");
   K.convertTo(K, CV_64F);
   std::vector<double> kv(K.begin<double>(), K.end<double>());
   std::vector<double> dv;

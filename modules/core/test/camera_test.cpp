@@ -88,6 +88,13 @@ TEST(Camera, LoadsOpenCvAndRosCalibration) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("camera_matrix"), std::string::npos);
   EXPECT_EQ(load_camera((dir / "missing.yaml").string()).error().code, ErrorCode::kNotFound);
+  // A matrix whose dt is cut into its data: OpenCV throws while reading it (found by fuzzing).
+  const auto no_dt = (dir / "no_dt.yaml").string();
+  std::ofstream(no_dt) << "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\ncamera_matrix: !!opencv-matrix\n"
+                          "   rows: 3\n   cols: 3\n   dt: ddata: [ -0.28, 0.09 ]\n";
+  auto bad = load_camera(no_dt);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("no_dt.yaml"), std::string::npos) << bad.error().message;
 }
 
 }  // namespace
