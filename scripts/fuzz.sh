@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (preset `fuzz`: clang 14, ASan + UBSan) and, for each target (or the one
 # named), replays its seed corpus (fuzz/<name>_corpus) and fuzzes it for SECONDS (default 20).
-# New inputs go to build/fuzz/corpus/<name> (not the tree); a crash leaves its input in
+# An input that runs over 10 s counts as a hang. New inputs go to build/fuzz/corpus/<name> (not the
+# tree); a crash or hang leaves its input in
 # build/fuzz/crashes/<name> and the script fails. Add a crash input to the tree's corpus once fixed.
 # The mutations start from a fixed seed (FUZZ_SEED, default 1), so a CI run repeats the previous run's
 # inputs as far as its time allows; set FUZZ_SEED=0 for libFuzzer's time-based seed in longer campaigns.
@@ -32,7 +33,7 @@ for name in "${names[@]}"; do
   if ! "$bin" -runs=0 "fuzz/${name}_corpus" > "build/fuzz/$name.replay.log" 2>&1; then
     echo "fuzz: $name: a seed input fails (build/fuzz/$name.replay.log)" >&2; status=1; continue
   fi
-  if "$bin" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$crashes/" "$work" "fuzz/${name}_corpus" \
+  if "$bin" -seed="${FUZZ_SEED:-1}" -timeout=10 -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$crashes/" "$work" "fuzz/${name}_corpus" \
       > "build/fuzz/$name.log" 2>&1; then
     grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|cov:" "build/fuzz/$name.log" | tail -3 | sed "s/^/fuzz: $name: /"
   else

@@ -175,10 +175,15 @@ Result<PinholeCamera> load_opencv(const std::string& path) {
   return from_matrices(path, w, h, kv, dv);
 }
 
-Result<PinholeCamera> load_ros(const std::string& path) {
+// ROS camera_info YAML, and OpenCV's YAML calibration files once their "%YAML:1.0" line is removed:
+// both hold image_width, image_height and camera_matrix / distortion_coefficients maps with a data list
+// (OpenCV's carry an !!opencv-matrix tag and a dt, which are not needed). OpenCV's own YAML reader is not
+// used for them: OpenCV 4.6's cv::FileStorage loops forever on some malformed files (found by
+// fuzz/camera_calibration_fuzz.cpp; a 60-byte input), which a calibration loader must not do.
+Result<PinholeCamera> load_yaml_calibration(const std::string& text, const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     return make_error(ErrorCode::kParseError, path + ": " + e.what());
   }
@@ -216,10 +221,14 @@ Result<PinholeCamera> load_camera(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
-  const bool opencv = text.rfind("%YAML:1.0", 0) == 0 || text.find("!!opencv-matrix") != std::string::npos ||
-                      text.find("<opencv_storage>") != std::string::npos;
-  return opencv ? load_opencv(path) : load_ros(path);
+  std::string text = ss.str();
+  // OpenCV's XML goes to cv::FileStorage; its YAML and ROS's to yaml-cpp.
+  if (text.find("<opencv_storage>") != std::string::npos) return load_opencv(path);
+  if (text.rfind("%YAML", 0) == 0) {
+    const auto eol = text.find('\n');
+    text = eol == std::string::npos ? std::string() : text.substr(eol + 1);  // the YAML 1.0 directive yaml-cpp refuses
+  }
+  return load_yaml_calibration(text, path);
 }
 
 }  // namespace skytrack

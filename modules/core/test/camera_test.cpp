@@ -95,6 +95,9 @@ TEST(Camera, LoadsOpenCvAndRosCalibration) {
   auto bad = load_camera(no_dt);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("no_dt.yaml"), std::string::npos) << bad.error().message;
+  // OpenCV 4.6's reader loops forever on this file (found by fuzzing); ours answers with an error.
+  const auto hang = std::filesystem::path(SKYTRACK_SOURCE_DIR) / "fuzz/camera_calibration_corpus/regression_opencv_parser_hang.yaml";
+  EXPECT_FALSE(load_camera(hang.string()).ok());
 }
 
 }  // namespace
