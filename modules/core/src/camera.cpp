@@ -222,8 +222,10 @@ Result<PinholeCamera> load_camera(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
-  // OpenCV's XML goes to cv::FileStorage; its YAML and ROS's to yaml-cpp.
-  if (text.find("<opencv_storage>") != std::string::npos) return load_opencv(path);
+  // OpenCV's XML (a file that begins as XML) goes to cv::FileStorage; its YAML and ROS's to yaml-cpp.
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && (text.compare(first, 5, "<?xml") == 0 || text.compare(first, 16, "<opencv_storage>") == 0))
+    return load_opencv(path);
   if (text.rfind("%YAML", 0) == 0) {
     const auto eol = text.find('\n');
     text = eol == std::string::npos ? std::string() : text.substr(eol + 1);  // the YAML 1.0 directive yaml-cpp refuses
