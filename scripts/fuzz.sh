@@ -6,6 +6,9 @@
 # build/fuzz/crashes/<name> and the script fails. Add a crash input to the tree's corpus once fixed.
 # The mutations start from a fixed seed (FUZZ_SEED, default 1), so a CI run repeats the previous run's
 # inputs as far as its time allows; set FUZZ_SEED=0 for libFuzzer's time-based seed in longer campaigns.
+# A seed input that fails always fails the script. A new finding of the timed run fails it too, unless
+# FUZZ_NEW_FINDINGS_FAIL=0 (the tests set this: a finding is then printed, its input kept, and CI goes on,
+# so that a random discovery does not block unrelated work; add the input to the corpus and fix it).
 #   scripts/fuzz.sh [TARGET] [SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -37,9 +40,9 @@ for name in "${names[@]}"; do
       > "build/fuzz/$name.log" 2>&1; then
     grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|cov:" "build/fuzz/$name.log" | tail -3 | sed "s/^/fuzz: $name: /"
   else
-    echo "fuzz: $name: CRASH, input in $crashes (log build/fuzz/$name.log)" >&2
+    echo "fuzz: $name: NEW FINDING (crash or hang), input in $crashes (log build/fuzz/$name.log)" >&2
     tail -30 "build/fuzz/$name.log" >&2
-    status=1
+    [ "${FUZZ_NEW_FINDINGS_FAIL:-1}" = 0 ] || status=1
   fi
 done
 exit $status

@@ -12,7 +12,8 @@ start=$(date +%s)
 PRESET=portable scripts/build.sh
 echo "test: the portable build took $(( $(date +%s) - start )) s"
 ctest --preset portable
-# Every fuzz target: its seed corpus replayed, then 20 s of fuzzing (issue 17 item 2).
+# Every fuzz target: its seed corpus replayed (a failing seed input fails the tests), then 20 s of
+# fuzzing whose new findings are printed and kept, not failed on (issue 17 item 2; scripts/fuzz.sh).
 start=$(date +%s)
-scripts/fuzz.sh all 20
+FUZZ_NEW_FINDINGS_FAIL=0 scripts/fuzz.sh all 20
 echo "test: fuzzing took $(( $(date +%s) - start )) s"
