@@ -218,6 +218,42 @@ int run_distance_error_map(const SimOptions& o) {
 // skytrack sim --suite: every scenario x seed of a manifest (closed_loop/suite.hpp), no video and no plots
 // per run; writes suite.md, suite.csv, suite.json (rewritten after every run, so a stopped suite keeps what
 // it finished), suite.png, and each run's files under runs/<scenario>/<seeds>_seed_<n>/.
+// What --config, --controller, --tracker and --tracker-config give every run (a single run and the suite
+// alike); nullopt with the message printed when one of them is wrong.
+struct RunSetup {
+  closed_loop::ClosedLoopParams params;
+  vision::TrackerRegistry registry;
+  YAML::Node tracker_params;
+};
+
+std::optional<RunSetup> load_run_setup(const SimOptions& o) {
+  RunSetup r{closed_loop::ClosedLoopParams{}, make_tracker_registry(), YAML::Node()};
+  if (!o.config.empty()) {
+    auto p = load_params_file<closed_loop::ClosedLoopParams>(o.config);
+    if (!p) {
+      std::cerr << "skytrack sim: --config: " << p.error().message << "\n";
+      return std::nullopt;
+    }
+    r.params = *p;
+  }
+  r.params.pipeline.follower.law = o.controller == "pid" ? control::FollowingLaw::kPid : control::FollowingLaw::kLyapunov;
+  if (o.tracker != "truth" && !r.registry.contains(o.tracker)) {
+    std::string known;
+    for (const auto& n : r.registry.names()) known += (known.empty() ? "" : ", ") + n;
+    std::cerr << "skytrack sim: --tracker: unknown tracker '" << o.tracker << "' (known: truth, " << known << ")\n";
+    return std::nullopt;
+  }
+  if (!o.tracker_config.empty()) {
+    auto node = load_yaml_file(o.tracker_config);
+    if (!node) {
+      std::cerr << "skytrack sim: --tracker-config: " << node.error().message << "\n";
+      return std::nullopt;
+    }
+    r.tracker_params = *node;
+  }
+  return r;
+}
+
 int run_suite_command(const SimOptions& o) {
   cv::setNumThreads(o.threads);
   if (o.scenario_given || o.seed_given || o.runs_given || o.video_given || o.distance_error_map) {
@@ -237,34 +273,16 @@ int run_suite_command(const SimOptions& o) {
     std::cerr << "skytrack sim: " << plan.error().message << "\n";
     return kExitUsage;
   }
+  auto setup = load_run_setup(o);
+  if (!setup) return kExitUsage;
+  const auto& registry = setup->registry;
+  const YAML::Node& tracker_params = setup->tracker_params;
   closed_loop::SuiteRunConfig cfg;
-  if (!o.config.empty()) {
-    auto p = load_params_file<closed_loop::ClosedLoopParams>(o.config);
-    if (!p) {
-      std::cerr << "skytrack sim: --config: " << p.error().message << "\n";
-      return kExitUsage;
-    }
-    cfg.params = *p;
-  }
-  cfg.params.pipeline.follower.law = o.controller == "pid" ? control::FollowingLaw::kPid : control::FollowingLaw::kLyapunov;
+  cfg.params = setup->params;
   cfg.controller = o.controller;
   cfg.tracker = o.tracker;
   cfg.duration_s = o.duration_s;
   cfg.no_render = o.no_render;
-  const auto registry = make_tracker_registry();
-  if (o.tracker != "truth" && !registry.contains(o.tracker)) {
-    std::cerr << "skytrack sim: --tracker: unknown tracker '" << o.tracker << "'\n";
-    return kExitUsage;
-  }
-  YAML::Node tracker_params;
-  if (!o.tracker_config.empty()) {
-    auto node = load_yaml_file(o.tracker_config);
-    if (!node) {
-      std::cerr << "skytrack sim: --tracker-config: " << node.error().message << "\n";
-      return kExitUsage;
-    }
-    tracker_params = *node;
-  }
   cfg.make_tracker = [&]() -> Result<closed_loop::TrackerChoice> {
     if (o.tracker == "truth") return closed_loop::TrackerChoice::truth();
     auto made = registry.create(o.tracker, tracker_params);
@@ -357,33 +375,12 @@ int run_sim(const SimOptions& o) {
     std::cerr << "skytrack sim: --scenario: " << sc.error().message << "\n";
     return kExitUsage;
   }
-  closed_loop::ClosedLoopParams params;
-  if (!o.config.empty()) {
-    auto p = load_params_file<closed_loop::ClosedLoopParams>(o.config);
-    if (!p) {
-      std::cerr << "skytrack sim: --config: " << p.error().message << "\n";
-      return kExitUsage;
-    }
-    params = *p;
-  }
-  params.pipeline.follower.law = o.controller == "pid" ? control::FollowingLaw::kPid : control::FollowingLaw::kLyapunov;
-  const auto registry = make_tracker_registry();
+  auto setup = load_run_setup(o);
+  if (!setup) return kExitUsage;
+  const closed_loop::ClosedLoopParams& params = setup->params;
+  const auto& registry = setup->registry;
+  const YAML::Node& tracker_params = setup->tracker_params;
   const bool truth_tracker = o.tracker == "truth";
-  if (!truth_tracker && !registry.contains(o.tracker)) {
-    std::string known;
-    for (const auto& n : registry.names()) known += (known.empty() ? "" : ", ") + n;
-    std::cerr << "skytrack sim: --tracker: unknown tracker '" << o.tracker << "' (known: truth, " << known << ")\n";
-    return kExitUsage;
-  }
-  YAML::Node tracker_params;
-  if (!o.tracker_config.empty()) {
-    auto node = load_yaml_file(o.tracker_config);
-    if (!node) {
-      std::cerr << "skytrack sim: --tracker-config: " << node.error().message << "\n";
-      return kExitUsage;
-    }
-    tracker_params = *node;
-  }
   // (No adaptation to the video rate: a tracker turns its intervals in seconds into frames itself.)
   std::error_code ec;
   fs::create_directories(o.output, ec);

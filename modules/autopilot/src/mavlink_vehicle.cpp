@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "skytrack/autopilot/geodesy.hpp"
 #include "skytrack/core/geometry.hpp"
 #include "skytrack/mavlink/gen/common.hpp"
 
@@ -16,7 +17,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr uint16_t kVelocityYawRateMask = 0x05C7;  // ignore position, acceleration, yaw; use velocity, yaw rate
-constexpr double kEarthRadiusM = 6378137.0;
 
 Duration period(double hz) { return from_seconds(1.0 / hz); }
 
@@ -484,11 +484,10 @@ Status MavlinkVehicle::send_target(Timestamp t, const Vec3& p_world_m, const Vec
   ft.timestamp = static_cast<uint64_t>(t.ns() / 1000000);
   ft.est_capabilities = 1 | 2;  // position, velocity
   if (home_ && home_lat_lon_alt_) {
-    const Vec3 d = p_world_m - home_->p_world_m;
-    const double lat0 = (*home_lat_lon_alt_)(0) * kDeg;
-    ft.lat = static_cast<int32_t>(std::lround(((*home_lat_lon_alt_)(0) + d.x() / kEarthRadiusM / kDeg) * 1e7));
-    ft.lon = static_cast<int32_t>(std::lround(((*home_lat_lon_alt_)(1) + d.y() / (kEarthRadiusM * std::cos(lat0)) / kDeg) * 1e7));
-    ft.alt = static_cast<float>((*home_lat_lon_alt_)(2) - d.z());
+    const Vec3 g = lat_lon_alt_from_ned(*home_lat_lon_alt_, p_world_m - home_->p_world_m);
+    ft.lat = static_cast<int32_t>(std::lround(g.x() * 1e7));
+    ft.lon = static_cast<int32_t>(std::lround(g.y() * 1e7));
+    ft.alt = static_cast<float>(g.z());
   } else {
     ft.est_capabilities = 2;  // no position without a home to place it
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "skytrack/autopilot/geodesy.hpp"
 #include "skytrack/mavlink/gen/common.hpp"
 
 namespace skytrack::autopilot {
@@ -11,8 +12,6 @@ namespace ml = skytrack::mavlink;
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-constexpr double kEarthRadiusM = 6378137.0;
-constexpr uint16_t kIgnorePosition = 1 | 2 | 4;
 constexpr uint16_t kIgnoreVelocity = 8 | 16 | 32;
 constexpr uint16_t kIgnoreYawRate = 2048;
 
@@ -47,9 +46,6 @@ void VehicleEmulator::ack(uint16_t command, uint8_t result) {
 }
 
 void VehicleEmulator::receive(const ml::Frame& f, Timestamp now) {
-  if (f.sysid != params_.sysid && f.sysid != 255) {
-    // A companion shares the vehicle's system id; a ground station uses 255. Others are not ours.
-  }
   switch (f.msgid) {
     case ml::CommandLong::kId: {
       companion_sysid_ = f.sysid;
@@ -69,7 +65,6 @@ void VehicleEmulator::receive(const ml::Frame& f, Timestamp now) {
       command_.kind = EmulatorCommand::Kind::kVelocity;
       command_.v_ned_m_s = Vec3(sp.vx, sp.vy, sp.vz);
       command_.yaw_rate_rad_s = (sp.type_mask & kIgnoreYawRate) != 0 ? 0.0 : sp.yaw_rate;
-      (void)kIgnorePosition;
       break;
     }
     case ml::GimbalManagerSetPitchyaw::kId: {
@@ -180,11 +175,10 @@ void VehicleEmulator::send_telemetry(uint32_t id, const EmulatedVehicleState& s,
     case ml::GlobalPositionInt::kId: {
       ml::GlobalPositionInt g;
       g.time_boot_ms = ms;
-      const double lat0 = params_.home_lat_deg * kDeg;
-      g.lat = static_cast<int32_t>(std::lround((params_.home_lat_deg + s.p_ned_m.x() / kEarthRadiusM / kDeg) * 1e7));
-      g.lon = static_cast<int32_t>(
-          std::lround((params_.home_lon_deg + s.p_ned_m.y() / (kEarthRadiusM * std::cos(lat0)) / kDeg) * 1e7));
-      g.alt = static_cast<int32_t>(std::lround((params_.home_alt_m - s.p_ned_m.z()) * 1000));
+      const Vec3 p = lat_lon_alt_from_ned(Vec3(params_.home_lat_deg, params_.home_lon_deg, params_.home_alt_m), s.p_ned_m);
+      g.lat = static_cast<int32_t>(std::lround(p.x() * 1e7));
+      g.lon = static_cast<int32_t>(std::lround(p.y() * 1e7));
+      g.alt = static_cast<int32_t>(std::lround(p.z() * 1000));
       g.relative_alt = static_cast<int32_t>(std::lround(-s.p_ned_m.z() * 1000));
       g.vx = static_cast<int16_t>(std::lround(s.v_ned_m_s.x() * 100));
       g.vy = static_cast<int16_t>(std::lround(s.v_ned_m_s.y() * 100));

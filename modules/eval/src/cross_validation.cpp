@@ -474,7 +474,7 @@ Result<CvRun> run_cross_validation(const vision::TrackerRegistry& registry, cons
     base.sequence = spec.name;
     base.total = total;
     // What still needs running on this sequence.
-    std::vector<int> todo;
+    std::vector<int> uncached;
     for (int c = 0; c < n_configs; ++c) {
       const auto it = cache.find(cache_key(run.table.configs[static_cast<std::size_t>(c)], spec.name, options));
       if (it != cache.end()) {
@@ -490,10 +490,10 @@ Result<CvRun> run_cross_validation(const vision::TrackerRegistry& registry, cons
           progress(p);
         }
       } else {
-        todo.push_back(c);
+        uncached.push_back(c);
       }
     }
-    if (todo.empty()) continue;
+    if (uncached.empty()) continue;
     auto loaded = load_sequence(spec, options.max_frames);
     std::optional<std::string> error;
     int init_frame = -1;
@@ -507,7 +507,7 @@ Result<CvRun> run_cross_validation(const vision::TrackerRegistry& registry, cons
     }
     if (error) {
       run.sequence_errors[static_cast<std::size_t>(s)] = error;
-      done += static_cast<int>(todo.size());
+      done += static_cast<int>(uncached.size());
       if (progress) {
         CvProgress p = base;
         p.done = done;
@@ -524,8 +524,8 @@ Result<CvRun> run_cross_validation(const vision::TrackerRegistry& registry, cons
     }
     std::atomic<std::size_t> next{0};
     const auto worker = [&] {
-      for (std::size_t k = next++; k < todo.size(); k = next++) {
-        const int c = todo[k];
+      for (std::size_t k = next++; k < uncached.size(); k = next++) {
+        const int c = uncached[k];
         const Config& cfg = run.table.configs[static_cast<std::size_t>(c)];
         const TrackerRun tr = run_tracker(registry, cfg.tracker, cfg.params, *loaded, init_frame, options.lost_box, options.fps);
         SequenceScore sc;
@@ -556,7 +556,7 @@ Result<CvRun> run_cross_validation(const vision::TrackerRegistry& registry, cons
         }
       }
     };
-    const int jobs = std::clamp(options.jobs, 1, static_cast<int>(todo.size()));
+    const int jobs = std::clamp(options.jobs, 1, static_cast<int>(uncached.size()));
     std::vector<std::thread> pool;
     for (int j = 1; j < jobs; ++j) pool.emplace_back(worker);
     worker();

@@ -27,12 +27,19 @@ const std::vector<uint8_t>& capture() {
   return bytes;
 }
 
-void BM_DecodeFrames(benchmark::State& state) {
-  const auto& bytes = capture();
-  if (bytes.empty()) {
+// The capture, or null with the benchmark skipped when the peers are not installed.
+const std::vector<uint8_t>* capture_or_skip(benchmark::State& state) {
+  if (capture().empty()) {
     state.SkipWithError("capture missing: run scripts/install-peers.sh");
-    return;
+    return nullptr;
   }
+  return &capture();
+}
+
+void BM_DecodeFrames(benchmark::State& state) {
+  const auto* capture_bytes = capture_or_skip(state);
+  if (capture_bytes == nullptr) return;
+  const auto& bytes = *capture_bytes;
   std::vector<Frame> frames;
   std::size_t n = 0;
   for (auto _ : state) {
@@ -47,11 +54,9 @@ void BM_DecodeFrames(benchmark::State& state) {
 BENCHMARK(BM_DecodeFrames)->Unit(benchmark::kMillisecond);
 
 void BM_DecodeFramesAndFields(benchmark::State& state) {
-  const auto& bytes = capture();
-  if (bytes.empty()) {
-    state.SkipWithError("capture missing: run scripts/install-peers.sh");
-    return;
-  }
+  const auto* capture_bytes = capture_or_skip(state);
+  if (capture_bytes == nullptr) return;
+  const auto& bytes = *capture_bytes;
   std::vector<Frame> frames;
   std::size_t n = 0;
   for (auto _ : state) {
@@ -69,11 +74,9 @@ void BM_DecodeFramesAndFields(benchmark::State& state) {
 BENCHMARK(BM_DecodeFramesAndFields)->Unit(benchmark::kMillisecond);
 
 void BM_Encode(benchmark::State& state) {
-  const auto& bytes = capture();
-  if (bytes.empty()) {
-    state.SkipWithError("capture missing: run scripts/install-peers.sh");
-    return;
-  }
+  const auto* capture_bytes = capture_or_skip(state);
+  if (capture_bytes == nullptr) return;
+  const auto& bytes = *capture_bytes;
   Parser parser(Dialect::ardupilotmega());
   std::vector<Frame> frames;
   parser.feed(bytes, frames);
