@@ -22,6 +22,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Math (libboost-math-dev)
+find_package(Threads REQUIRED)
 
 if(SKYTRACK_BUILD_TESTS)
   enable_testing()

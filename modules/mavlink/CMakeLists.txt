@@ -24,7 +24,7 @@ add_custom_command(
   VERBATIM)
 
 skytrack_add_module(NAME mavlink
-  SOURCES src/codec.cpp src/fields_json.cpp src/transport.cpp ${MAVLINK_GEN_SOURCES}
+  SOURCES src/codec.cpp src/fields_json.cpp src/transport.cpp src/tlog.cpp ${MAVLINK_GEN_SOURCES}
   PUBLIC_DEPS skytrack::core nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::SODIUM
 )

@@ -8,7 +8,8 @@ skytrack_add_module(NAME onboard
     src/kinematic_vehicle.cpp
     src/replay.cpp
     src/csv_log.cpp
-  PUBLIC_DEPS skytrack::core skytrack::pipeline skytrack::io opencv_core
+    src/live_camera.cpp
+  PUBLIC_DEPS skytrack::core skytrack::pipeline skytrack::io opencv_core Threads::Threads
 )
 
 skytrack_add_test(NAME onboard_test
@@ -16,4 +17,5 @@ skytrack_add_test(NAME onboard_test
     test/runner_test.cpp
     test/kinematic_vehicle_test.cpp
     test/replay_test.cpp
+    test/live_camera_test.cpp
   DEPS skytrack::onboard opencv_imgproc opencv_imgcodecs)

@@ -76,7 +76,10 @@ bool MavlinkVehicle::may_command() const { return commanding_enabled_ && connect
 Status MavlinkVehicle::send_frame(const std::vector<uint8_t>& bytes) {
   // udp:// learns where the autopilot is from its first datagram; before that there is nowhere to send.
   auto st = transport_->send(bytes);
-  if (st.ok()) ++counters_.sent;
+  if (st.ok()) {
+    ++counters_.sent;
+    if (logger_) logger_(true, bytes);
+  }
   return st;
 }
 
@@ -91,7 +94,10 @@ Status MavlinkVehicle::service(std::chrono::milliseconds wait) {
     std::vector<ml::Frame> frames;
     parser_.feed(*bytes, frames);
     if (transport_->datagrams()) parser_.flush(frames);
-    for (const ml::Frame& f : frames) handle(f, now);
+    for (const ml::Frame& f : frames) {
+      if (logger_) logger_(false, f.raw);
+      handle(f, now);
+    }
   }
   // Heartbeat loss: stop commanding until heard again.
   const bool is_connected = connected();
@@ -124,7 +130,41 @@ Status MavlinkVehicle::service(std::chrono::milliseconds wait) {
   return {};
 }
 
+bool MavlinkVehicle::handle_operator_command(const ml::Frame& f, Timestamp now) {
+  if (f.msgid != ml::CommandLong::kId) return false;
+  const auto c = f.as<ml::CommandLong>();
+  if (c.command != ml::MAV_CMD_CAMERA_TRACK_RECTANGLE && c.command != ml::MAV_CMD_CAMERA_STOP_TRACKING) return false;
+  if ((c.target_system != 0 && c.target_system != params_.sysid) ||
+      (c.target_component != 0 && c.target_component != params_.compid))
+    return false;
+  TrackRequest r;
+  r.t_received = now;
+  r.from_sysid = f.sysid;
+  r.from_compid = f.compid;
+  r.stop = c.command == ml::MAV_CMD_CAMERA_STOP_TRACKING;
+  r.x0 = c.param1;
+  r.y0 = c.param2;
+  r.x1 = c.param3;
+  r.y1 = c.param4;
+  const auto inside = [](double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; };
+  const bool valid = r.stop || (inside(r.x0) && inside(r.y0) && inside(r.x1) && inside(r.y1) && r.x1 > r.x0 && r.y1 > r.y0);
+  ml::CommandAck a;
+  a.command = c.command;
+  a.result = valid ? ml::MAV_RESULT_ACCEPTED : ml::MAV_RESULT_DENIED;
+  a.target_system = f.sysid;
+  a.target_component = f.compid;
+  (void)send_message(a);
+  if (valid) {
+    track_request_ = r;
+    ++counters_.track_requests;
+  } else {
+    ++counters_.track_requests_denied;
+  }
+  return true;
+}
+
 void MavlinkVehicle::handle(const ml::Frame& f, Timestamp now) {
+  if (handle_operator_command(f, now)) return;
   if (f.msgid == ml::Heartbeat::kId && target_sysid_ == 0) {
     const auto hb = f.as<ml::Heartbeat>();
     const Autopilot a = autopilot_from_heartbeat(hb.autopilot);

@@ -252,6 +252,7 @@ Parser::Attempt Parser::try_frame(const uint8_t* p, std::size_t n, Frame& frame,
     return Attempt::kReject;
   }
   frame.payload.assign(p + header, p + header + len);
+  frame.raw.assign(p, p + total);
   consumed = total;
   return Attempt::kFrame;
 }

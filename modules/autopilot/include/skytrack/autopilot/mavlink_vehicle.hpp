@@ -31,6 +31,11 @@
 //     vertical speed below min_altitude_m or above max_altitude_m.
 //   - release() (the app calls it on Ctrl-C/SIGTERM) switches the autopilot to its hold mode.
 //
+// The operator's selection may come over the link, the way a ground station asks a tracking camera:
+// MAV_CMD_CAMERA_TRACK_RECTANGLE (normalised corners) and MAV_CMD_CAMERA_STOP_TRACKING addressed to our
+// system and component (or to all), from any system (a GCS has its own system id), answered with
+// COMMAND_ACK (DENIED for a rectangle that is not inside the image); take_track_request() hands them on.
+//
 // Threads: none inside. service(), called by every method and by the app's loop between frames, reads
 // the transport and sends what is due; the time-outs read the injected Clock, so tests step a FakeClock
 // through a scripted autopilot.
@@ -38,6 +43,8 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
+#include <span>
 #include <memory>
 #include <optional>
 #include <string>
@@ -104,6 +111,17 @@ class TimeSync {
   Duration offset_{0};
 };
 
+// An operator's request from a ground station (MAV_CMD_CAMERA_TRACK_RECTANGLE / _STOP_TRACKING).
+struct TrackRequest {
+  Timestamp t_received;
+  bool stop = false;                 // stop tracking (else: track this rectangle)
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // normalised corners: top left, bottom right (0..1)
+  uint8_t from_sysid = 0, from_compid = 0;
+};
+
+// Called with every frame sent (outgoing) and received, whole, as on the wire (flight logs).
+using FrameLogger = std::function<void(bool outgoing, std::span<const uint8_t> frame)>;
+
 struct LinkCounters {
   uint64_t sent = 0;
   uint64_t received = 0;           // frames from the autopilot
@@ -113,6 +131,8 @@ struct LinkCounters {
   uint64_t watchdog_stops = 0;     // set-points replaced by zero velocity
   uint64_t geofence_clamps = 0;
   uint64_t heartbeat_losses = 0;
+  uint64_t track_requests = 0;     // operator selections accepted
+  uint64_t track_requests_denied = 0;
 };
 
 class MavlinkVehicle final : public onboard::VehicleLink {
@@ -140,6 +160,11 @@ class MavlinkVehicle final : public onboard::VehicleLink {
   // Leaves guided control: the autopilot's hold mode (Ctrl-C, SIGTERM, end of the job).
   onboard::CommandResult release();
 
+  // The latest operator request not yet taken (a newer one replaces it).
+  std::optional<TrackRequest> take_track_request() { return std::exchange(track_request_, std::nullopt); }
+  // Every frame sent and received from now on goes to `logger` too (empty: none).
+  void set_frame_logger(FrameLogger logger) { logger_ = std::move(logger); }
+
   // A COMMAND_LONG with its answer (retries, time-outs as above).
   onboard::CommandResult command(uint16_t command, float p1 = 0, float p2 = 0, float p3 = 0, float p4 = 0, float p5 = 0,
                                  float p6 = 0, float p7 = 0);
@@ -159,6 +184,7 @@ class MavlinkVehicle final : public onboard::VehicleLink {
   template <class M>
   Status send_message(const M& m) { return send_frame(encoder_.encode(m)); }
   void handle(const mavlink::Frame& f, Timestamp now);
+  bool handle_operator_command(const mavlink::Frame& f, Timestamp now);  // true: it was one (consumed)
   Status send_setpoint_now(Timestamp now);
   void request_telemetry();
   [[nodiscard]] bool may_command() const;
@@ -203,6 +229,8 @@ class MavlinkVehicle final : public onboard::VehicleLink {
     uint8_t result;
   };
   std::deque<Ack> acks_;
+  std::optional<TrackRequest> track_request_;
+  FrameLogger logger_;
   onboard::Telemetry pending_;
 };
 

@@ -86,6 +86,7 @@ struct Frame {
   std::vector<uint8_t> payload;  // as on the wire (MAVLink 2: possibly truncated)
   std::optional<Signature> signature;
   const MessageInfo* info = nullptr;  // the dialect's entry for msgid
+  std::vector<uint8_t> raw;      // the whole frame as received (header to signature), for flight logs
 
   template <class M>
   [[nodiscard]] M as() const { return M::unpack(payload); }
