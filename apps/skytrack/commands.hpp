@@ -6,6 +6,10 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
 
 #include "skytrack/vision/tracker.hpp"
 
@@ -22,5 +26,9 @@ void add_track_command(CLI::App& app, CommandRun& run);
 void add_bench_command(CLI::App& app, CommandRun& run);
 void add_trackers_command(CLI::App& app, CommandRun& run);
 void add_sim_command(CLI::App& app, CommandRun& run);
+void add_follow_command(CLI::App& app, CommandRun& run);
+
+// "x,y,w,h" in pixels with finite numbers and a positive size; nullopt otherwise.
+std::optional<cv::Rect2d> parse_roi(const std::string& text);
 
 }  // namespace skytrack::app

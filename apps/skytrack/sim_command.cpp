@@ -33,6 +33,11 @@
 #include "skytrack/io/atomic_file.hpp"
 #include "skytrack/io/video_writer.hpp"
 #include "skytrack/sim/scenario.hpp"
+#include "skytrack/sitl/sitl.hpp"
+#include "skytrack/onboard/live_camera.hpp"
+#include "skytrack/autopilot/mavlink_vehicle.hpp"
+#include "stop_signals.hpp"
+#include "video_sources.hpp"
 
 namespace fs = std::filesystem;
 
@@ -67,6 +72,13 @@ struct SimOptions {
   std::string suite_filter;     // regex on the entry names
   int seeds_per_scenario = 0;   // > 0: the first N seeds of each seed set
   bool seed_given = false, runs_given = false, scenario_given = false, video_given = false;
+  // --mavlink URL: the simulator in real time as a MAVLink vehicle (sitl/sitl.hpp).
+  std::string mavlink;
+  std::string video_out;        // udp://HOST:PORT: the rendered camera as H.264 over RTP
+  std::string autopilot = "px4";
+  double real_time_factor = 1.0;
+  std::string companion_log;    // a companion's output folder to join to the truth at the end
+  bool no_operator = false;
 };
 
 // ---------------------------------------------------------------------------------------------------
@@ -366,7 +378,171 @@ int run_suite_command(const SimOptions& o) {
   return write_errors.empty() ? kExitOk : kExitError;
 }
 
+// skytrack sim --mavlink URL: the scenario in real time as a PX4- or ArduCopter-like vehicle on URL, its
+// camera as H.264 RTP on --video-out, a simulated ground station selecting the target; writes the truth
+// (sitl_frames.csv, sitl_control.csv), companion.yaml (the set-up `skytrack follow --config` needs for this
+// simulated hardware) and summary.json, joined to the companion's log when --companion-log names it.
+int run_sitl(const SimOptions& o) {
+  if (o.runs_given || o.suite || o.distance_error_map) {
+    std::cerr << "skytrack sim: --mavlink runs one real-time flight: --runs, --suite and --distance-error-map do not apply\n";
+    return kExitUsage;
+  }
+  cv::setNumThreads(o.threads);
+  auto sc = load_scenario(o);
+  if (!sc) {
+    std::cerr << "skytrack sim: --scenario: " << sc.error().message << "\n";
+    return kExitUsage;
+  }
+  auto setup = load_run_setup(o);
+  if (!setup) return kExitUsage;
+  auto url = mavlink::parse_connection_url(o.mavlink);
+  if (!url) {
+    std::cerr << "skytrack sim: --mavlink: " << url.error().message << "\n";
+    return kExitUsage;
+  }
+  std::error_code ec;
+  fs::create_directories(o.output, ec);
+  if (ec) {
+    std::cerr << "skytrack sim: cannot create " << o.output << ": " << ec.message() << "\n";
+    return kExitError;
+  }
+  const uint64_t seed = o.seed.value_or(static_cast<uint64_t>(sc->seed));
+  // What the companion needs to know of this simulated hardware.
+  const sitl::CompanionProfile profile = sitl::companion_profile(*sc, setup->params);
+  {
+    YAML::Node y;
+    y["pipeline"] = dump_params(profile.params.pipeline);
+    y["nav"] = dump_params(profile.params.nav);
+    onboard::RunnerParams runner;
+    runner.control_hz = sc->rates.control_hz;
+    y["runner"] = dump_params(runner);
+    autopilot::MavlinkVehicleParams v;
+    const onboard::VehicleInfo info = closed_loop::vehicle_info(*sc);
+    v.max_speed_m_s = info.max_speed_m_s;
+    v.max_yaw_rate_deg_s = info.max_yaw_rate_deg_s;
+    v.hold_altitude_m = info.hold_altitude_m;
+    v.max_distance_m = 1000.0;  // the scenario's ground is bigger than a real field's fence
+    y["vehicle"] = dump_params(v);
+    onboard::LiveCameraParams cam;
+    cam.latency_s = profile.latency_s;
+    cam.hfov_deg = profile.hfov_deg;
+    y["camera"] = dump_params(cam);
+    y["mount"] = dump_params(profile.mount);
+    YAML::Emitter e;
+    e << y;
+    if (auto st = io::write_file_atomic((fs::path(o.output) / "companion.yaml").string(),
+                                        std::string("# skytrack follow --config for scenario '") + sc->name + "'\n" + e.c_str() + "\n");
+        !st) {
+      std::cerr << "skytrack sim: " << st.error().message << "\n";
+      return kExitError;
+    }
+  }
+  auto transport = mavlink::open_transport(*url);
+  if (!transport) {
+    std::cerr << "skytrack sim: --mavlink " << o.mavlink << ": " << transport.error().message << "\n";
+    return kExitError;
+  }
+  sitl::FrameSink sink;
+  std::unique_ptr<VideoSink> video;
+  if (!o.video_out.empty()) {
+    auto v = open_video_sink(o.video_out, sc->camera.width_px, sc->camera.height_px, sc->rates.video_hz);
+    if (!v) {
+      std::cerr << "skytrack sim: --video-out " << o.video_out << ": " << v.error().message << "\n";
+      return kExitError;
+    }
+    video = std::move(*v);
+    sink = [&video](const cv::Mat& image, Timestamp t) { return video->send(image, t); };
+  }
+  sitl::SitlParams p;
+  p.emulator.personality = o.autopilot == "ardupilot" ? autopilot::Autopilot::kArduPilot : autopilot::Autopilot::kPx4;
+  p.real_time_factor = o.real_time_factor;
+  p.operator_selects = !o.no_operator;
+  p.selection.visible_fraction = setup->params.select_visible_fraction;
+  p.selection.margin_px = setup->params.select_margin_px;
+  p.selection.min_side_px = setup->params.select_min_side_px;
+  auto session = sitl::SitlSession::create(*sc, seed, p, std::move(*transport), sink);
+  if (!session) {
+    std::cerr << "skytrack sim: " << session.error().message << "\n";
+    return kExitError;
+  }
+  const StopSignals signals;
+  if (!o.quiet)
+    std::cerr << "skytrack sim: scenario '" << sc->name << "', seed " << seed << ", as a "
+              << (o.autopilot == "ardupilot" ? "ArduCopter" : "PX4") << " vehicle on " << o.mavlink
+              << (o.video_out.empty() ? "" : ", video on " + o.video_out) << "; companion set-up in "
+              << (fs::path(o.output) / "companion.yaml").string() << "\n";
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  sitl::SitlHooks hooks;
+  hooks.on_progress = [&](double t, double d, const sitl::SitlStats& s) {
+    if (o.quiet) return;
+    char buf[240];
+    std::snprintf(buf, sizeof buf, "%5.1f / %.0f s, %s%s, companion %s, %lld frames sent, selection %s, lag %.0f ms", t, d,
+                  s.final_mode.c_str(), s.armed ? " armed" : "", s.companion_heard ? "heard" : "not heard",
+                  static_cast<long long>(s.frames_sent), s.selection_acked ? "acknowledged" : s.selection_sent ? "sent" : "not yet",
+                  1e3 * s.max_lag_s);
+    std::cerr << (tty ? "\r" : "") << "skytrack sim: " << buf << (tty ? "\033[K" : "\n") << std::flush;
+  };
+  auto result = (*session)->run([] { return StopSignals::received() != 0; }, hooks);
+  if (!o.quiet && tty) std::cerr << "\r\033[K";
+  const sitl::SitlResult& r = result ? *result : (*session)->partial();
+  if (auto st = sitl::write_sitl_result(o.output, r); !st) std::cerr << "skytrack sim: " << st.error().message << "\n";
+  nlohmann::json j;
+  j["scenario"] = sc->name;
+  j["seed"] = seed;
+  j["mode"] = "mavlink";
+  j["autopilot"] = o.autopilot;
+  j["mavlink"] = o.mavlink;
+  j["video_out"] = o.video_out;
+  const auto& s = r.stats;
+  j["sitl"] = {{"duration_s", s.duration_s},   {"wall_s", s.wall_s},
+               {"frames_sent", s.frames_sent}, {"mavlink_rx", s.frames_rx},
+               {"mavlink_tx", s.frames_tx},    {"late_steps", s.late_steps},
+               {"max_lag_s", s.max_lag_s},     {"failsafes", s.failsafes},
+               {"final_mode", s.final_mode},   {"armed", s.armed},
+               {"companion_heard", s.companion_heard}, {"last_companion_rx_s", s.last_companion_rx_s},
+               {"selection_acked", s.selection_acked}, {"selection_t_s", s.selection_t_s}};
+  // Truth-only figures: in view and the following distance need no companion log.
+  std::vector<closed_loop::FrameRecord> frames;
+  for (const auto& f : r.frames) frames.push_back(f.record);
+  const closed_loop::RunMetrics truth_only = closed_loop::compute_metrics(frames, r.control, setup->params.evaluation);
+  j["truth"] = {{"target_in_view_fraction", truth_only.target_in_view_fraction},
+                {"following_distance_rmse_m", truth_only.following_distance_rmse_m},
+                {"mean_distance_m", truth_only.mean_distance_m},
+                {"occlusions", truth_only.occlusions}};
+  if (!o.companion_log.empty()) {
+    const fs::path log = fs::path(o.companion_log) / "pipeline_frames.csv";
+    auto joined = sitl::evaluate_two_process(r, log.string(), profile.latency_s, setup->params.evaluation,
+                                             PinholeCamera::from_hfov(sc->camera.width_px, sc->camera.height_px,
+                                                                      deg_to_rad(sc->camera.hfov_deg)));
+    if (joined) {
+      j["two_process"] = closed_loop::metrics_json(joined->metrics);
+      j["two_process"]["companion_frames"] = joined->companion_frames;
+      j["two_process"]["matched_frames"] = joined->matched;
+    } else {
+      j["two_process_error"] = joined.error().message;
+      std::cerr << "skytrack sim: --companion-log: " << joined.error().message << "\n";
+    }
+  }
+  if (video) j["video"] = video->stats_json();
+  if (!result) j["error"] = result.error().message;
+  if (auto st = io::write_file_atomic((fs::path(o.output) / "summary.json").string(), j.dump(2) + "\n"); !st)
+    std::cerr << "skytrack sim: " << st.error().message << "\n";
+  if (!result) {
+    std::cerr << "skytrack sim: " << result.error().message << "\n";
+    return kExitError;
+  }
+  std::cout << "skytrack sim --mavlink: " << format_number("%.1f", s.duration_s) << " s flown, final mode " << s.final_mode
+            << ", " << s.failsafes << " failsafe(s); target in view " << format_number("%.3f", truth_only.target_in_view_fraction)
+            << ", following RMSE " << format_number("%.2f", truth_only.following_distance_rmse_m) << " m\n";
+  if (j.contains("two_process"))
+    std::cout << "  two-process: frames tracked " << format_number("%.3f", j["two_process"]["frames_tracked_fraction"].get<double>())
+              << ", occlusions re-acquired " << j["two_process"]["reacquired_occlusions"] << "/" << j["two_process"]["occlusions"] << "\n";
+  std::cout << "outputs in " << o.output << "\n";
+  return kExitOk;
+}
+
 int run_sim(const SimOptions& o) {
+  if (!o.mavlink.empty()) return run_sitl(o);
   if (o.suite) return run_suite_command(o);
   if (o.distance_error_map) return run_distance_error_map(o);
   cv::setNumThreads(o.threads);
@@ -548,6 +724,22 @@ void add_sim_command(CLI::App& app, CommandRun& run) {
                   "With --suite: only the first N seeds of each seed set (tuning, held-out, report)")
       ->check(CLI::Range(1, 100000))
       ->needs(suite);
+  auto* mav = cmd->add_option("--mavlink", opt->mavlink,
+                               "Run in real time as a MAVLink vehicle on this connection (e.g. udpout://127.0.0.1:14540, "
+                               "udp://:14550), for `skytrack follow` or any offboard program");
+  cmd->add_option("--video-out", opt->video_out, "With --mavlink: send the camera as H.264 over RTP to udp://HOST:PORT")
+      ->needs(mav);
+  cmd->add_option("--autopilot", opt->autopilot, "With --mavlink: behave like px4 or ardupilot (ArduCopter)")
+      ->check(CLI::IsMember({"px4", "ardupilot"}))
+      ->needs(mav);
+  cmd->add_option("--real-time-factor", opt->real_time_factor, "With --mavlink: simulated seconds per second")
+      ->check(CLI::Range(0.01, 100.0))
+      ->needs(mav);
+  cmd->add_option("--companion-log", opt->companion_log,
+                  "With --mavlink: the companion's output folder (pipeline_frames.csv), joined to the truth at the end")
+      ->needs(mav);
+  cmd->add_flag("--no-operator", opt->no_operator, "With --mavlink: no simulated ground station selecting the target")
+      ->needs(mav);
   cmd->callback([opt, cmd, &run] {
     opt->suite = cmd->count("--suite") > 0;
     opt->seed_given = cmd->count("--seed") > 0;

@@ -192,7 +192,7 @@ Result<std::unique_ptr<SitlSession>> SitlSession::create(const sim::Scenario& sc
 
 const SitlResult& SitlSession::partial() const { return impl_->result; }
 
-Result<SitlResult> SitlSession::run(const std::atomic<bool>* stop, const SitlHooks& hooks) {
+Result<SitlResult> SitlSession::run(const std::function<bool()>& stop, const SitlHooks& hooks) {
   Impl& m = *impl_;
   SitlStats& st = m.result.stats;
   const Timestamp wall0 = m.steady.now();
@@ -200,7 +200,7 @@ Result<SitlResult> SitlSession::run(const std::atomic<bool>* stop, const SitlHoo
   const PinholeCamera& camera = m.sim->camera();
   double next_progress_s = 1.0;
   while (!m.sim->finished()) {
-    if (stop != nullptr && stop->load()) break;
+    if (stop && stop()) break;
     auto out = m.sim->advance();
     if (!out) return out.error();
     const Timestamp t = out->t;

@@ -37,6 +37,18 @@ struct CameraMount {
   double pitch_min_deg = -90.0;
   double pitch_max_deg = 30.0;
   bool gimbal_controllable = true;      // false: a fixed camera; the runner's gimbal set-points are dropped
+  template <class V>
+  void visit(V& v) {
+    v.field("gimbal_stabilized", gimbal_stabilized);
+    v.field("camera_x_m", p_body_cam_m.x(), -10.0, 10.0);
+    v.field("camera_y_m", p_body_cam_m.y(), -10.0, 10.0);
+    v.field("camera_z_m", p_body_cam_m.z(), -10.0, 10.0);
+    v.field("pitch_rate_max_deg_s", pitch_rate_max_deg_s, 0.0, 10000.0);
+    v.field("yaw_rate_max_deg_s", yaw_rate_max_deg_s, 0.0, 10000.0);
+    v.field("pitch_min_deg", pitch_min_deg, -180.0, 180.0);
+    v.field("pitch_max_deg", pitch_max_deg, -180.0, 180.0);
+    v.field("gimbal_controllable", gimbal_controllable);
+  }
 };
 
 class CameraSource {

@@ -97,9 +97,9 @@ class SitlSession {
   static Result<std::unique_ptr<SitlSession>> create(const sim::Scenario& scenario, uint64_t seed, const SitlParams& params,
                                                      std::unique_ptr<mavlink::Transport> transport, FrameSink video);
   ~SitlSession();
-  // Runs until the scenario's end or `stop`. Errors: the simulator, the transport or the sink failed
+  // Runs until the scenario's end or until `stop` returns true (asked before every step). Errors: the simulator, the transport or the sink failed
   // (what was recorded up to then is in partial()).
-  Result<SitlResult> run(const std::atomic<bool>* stop = nullptr, const SitlHooks& hooks = {});
+  Result<SitlResult> run(const std::function<bool()>& stop = {}, const SitlHooks& hooks = {});
   [[nodiscard]] const SitlResult& partial() const;
 
  private:
