@@ -5,6 +5,7 @@
 #   core <- mavlink (the MAVLink 2 codec, generated from third_party/mavlink)
 #   onboard, mavlink <- autopilot (PX4/ArduPilot as a VehicleLink)
 #   closed_loop, autopilot <- sitl (the simulator as a MAVLink vehicle, in real time)
+#   io <- video (H.264 over RTP: libav sender, GStreamer receiver as an io::FrameSource)
 #   onboard, sim <- closed_loop (the simulator adapters) <- apps
 add_subdirectory(core)
 add_subdirectory(io)
@@ -20,3 +21,4 @@ add_subdirectory(onboard)
 add_subdirectory(mavlink)
 add_subdirectory(autopilot)
 add_subdirectory(sitl)
+add_subdirectory(video)
