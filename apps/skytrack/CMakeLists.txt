@@ -14,7 +14,7 @@ add_executable(skytrack
 target_link_libraries(skytrack PRIVATE skytrack::core skytrack::io skytrack::vision CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(skytrack PRIVATE skytrack::eval opencv_highgui opencv_imgproc)
 target_link_libraries(skytrack PRIVATE skytrack::tinydrone)
-target_link_libraries(skytrack PRIVATE skytrack::closed_loop skytrack::onboard skytrack::autopilot skytrack::sitl skytrack::mavlink)
+target_link_libraries(skytrack PRIVATE skytrack::closed_loop skytrack::onboard skytrack::autopilot skytrack::sitl skytrack::mavlink skytrack::video)
 target_compile_definitions(skytrack PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
 skytrack_target_defaults(skytrack)
 

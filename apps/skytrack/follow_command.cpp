@@ -26,6 +26,7 @@
 #include "skytrack/core/params.hpp"
 #include "skytrack/io/atomic_file.hpp"
 #include "skytrack/io/video_writer.hpp"
+#include "skytrack/mavlink/gen/common.hpp"
 #include "skytrack/mavlink/tlog.hpp"
 #include "skytrack/onboard/csv_log.hpp"
 #include "skytrack/onboard/live_camera.hpp"
@@ -79,19 +80,33 @@ struct FollowOptions {
   bool quiet = false;
 };
 
-// The operator's box from a ground station (MAV_CMD_CAMERA_TRACK_RECTANGLE), applied to the next frame.
+// The operator's box from a ground station (MAV_CMD_CAMERA_TRACK_RECTANGLE). The box is of the frame the
+// station showed when it was drawn, which left it just before the command: it is applied to the first frame
+// that arrives after the request (frames that arrived earlier are older than the box). A request that no
+// frame followed within max_wait_s is answered TEMPORARILY_REJECTED, so the station sends a fresh one.
 class LinkSelection final : public onboard::TargetSelector {
  public:
-  explicit LinkSelection(autopilot::MavlinkVehicle& v) : vehicle_(v) {}
+  LinkSelection(autopilot::MavlinkVehicle& v, double latency_s) : vehicle_(v), latency_s_(latency_s) {}
   std::optional<cv::Rect2d> select(const onboard::CameraFrame& frame) override {
-    auto r = vehicle_.take_track_request();
-    if (!r || r->stop) return std::nullopt;
+    if (auto r = vehicle_.take_track_request(); r && !r->stop) pending_ = r;
+    if (!pending_) return std::nullopt;
+    const Timestamp arrival = frame.t_capture + from_seconds(latency_s_);
+    if (arrival < pending_->t_received) return std::nullopt;  // an older frame than the box
+    const autopilot::TrackRequest r = *std::exchange(pending_, std::nullopt);
+    if (arrival - r.t_received > from_seconds(kMaxWaitS)) {
+      (void)vehicle_.answer_track_request(r, mavlink::MAV_RESULT_TEMPORARILY_REJECTED);
+      return std::nullopt;
+    }
+    (void)vehicle_.answer_track_request(r, mavlink::MAV_RESULT_ACCEPTED);
     const double w = frame.image.cols, h = frame.image.rows;
-    return cv::Rect2d(r->x0 * w, r->y0 * h, (r->x1 - r->x0) * w, (r->y1 - r->y0) * h);
+    return cv::Rect2d(r.x0 * w, r.y0 * h, (r.x1 - r.x0) * w, (r.y1 - r.y0) * h);
   }
 
  private:
+  static constexpr double kMaxWaitS = 0.2;
   autopilot::MavlinkVehicle& vehicle_;
+  double latency_s_;
+  std::optional<autopilot::TrackRequest> pending_;
 };
 
 // The steady clock, ended by Ctrl-C/SIGTERM.
@@ -331,7 +346,7 @@ int run_follow(const FollowOptions& o) {
   if (roi)
     selector = std::make_unique<onboard::FixedSelection>(*roi);
   else
-    selector = std::make_unique<LinkSelection>(vehicle);
+    selector = std::make_unique<LinkSelection>(vehicle, cfg.camera.latency_s);
   if (!roi && !o.quiet) std::cerr << "skytrack follow: waiting for the target's selection from the ground station\n";
   FollowTimeline timeline(cfg.runner.max_duration_s);
   auto runner = onboard::OnboardRunner::create(cfg.runner, cfg.pipeline, cfg.nav, std::move(*tracker), timeline, camera,
@@ -410,7 +425,7 @@ int run_follow(const FollowOptions& o) {
   }
   std::cout << "skytrack follow: " << stats->frames << " frames (" << stats->frames_processed << " tracked), "
             << c.setpoints_sent << " set-points sent, latency median " << percentile(observer.latency_ms, 0.5)
-            << " ms, p99 " << percentile(observer.latency_ms, 0.99) << " ms; vehicle left in " << vehicle.mode() << "\n"
+            << " ms, p99 " << percentile(observer.latency_ms, 0.99) << " ms; hold on exit: " << onboard::to_string(released) << "\n"
             << "outputs in " << o.output << "\n";
   return kExitOk;
 }

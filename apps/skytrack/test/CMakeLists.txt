@@ -26,3 +26,9 @@ skytrack_add_test(NAME skytrack_bench_cli_test
   DEPS opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json)
 target_compile_definitions(skytrack_bench_cli_test PRIVATE SKYTRACK_BIN="$<TARGET_FILE:skytrack>")
 add_dependencies(skytrack_bench_cli_test skytrack)
+
+# Two processes over MAVLink and RTP on loopback in real time (about 25 s): serial, so that the CPU it
+# needs is its own.
+add_test(NAME skytrack_two_process_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_process_test.sh $<TARGET_FILE:skytrack> ${CMAKE_CURRENT_BINARY_DIR}/two_process)
+set_tests_properties(skytrack_two_process_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS realtime)

@@ -148,9 +148,10 @@ bool MavlinkVehicle::handle_operator_command(const ml::Frame& f, Timestamp now) 
   r.y1 = c.param4;
   const auto inside = [](double v) { return std::isfinite(v) && v >= 0.0 && v <= 1.0; };
   const bool valid = r.stop || (inside(r.x0) && inside(r.y0) && inside(r.x1) && inside(r.y1) && r.x1 > r.x0 && r.y1 > r.y0);
+  r.command = c.command;
   ml::CommandAck a;
   a.command = c.command;
-  a.result = valid ? ml::MAV_RESULT_ACCEPTED : ml::MAV_RESULT_DENIED;
+  a.result = !valid ? ml::MAV_RESULT_DENIED : r.stop ? ml::MAV_RESULT_ACCEPTED : ml::MAV_RESULT_IN_PROGRESS;
   a.target_system = f.sysid;
   a.target_component = f.compid;
   (void)send_message(a);
@@ -161,6 +162,16 @@ bool MavlinkVehicle::handle_operator_command(const ml::Frame& f, Timestamp now) 
     ++counters_.track_requests_denied;
   }
   return true;
+}
+
+Status MavlinkVehicle::answer_track_request(const TrackRequest& request, uint8_t mav_result) {
+  ml::CommandAck a;
+  a.command = request.command;
+  a.result = mav_result;
+  a.progress = 100;
+  a.target_system = request.from_sysid;
+  a.target_component = request.from_compid;
+  return send_message(a);
 }
 
 void MavlinkVehicle::handle(const ml::Frame& f, Timestamp now) {

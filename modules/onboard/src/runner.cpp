@@ -1,5 +1,6 @@
 #include "skytrack/onboard/runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -171,7 +172,9 @@ Status OnboardRunner::step(Timestamp now) {
       continue;
     }
     if (!*f) break;
-    if (auto st = handle_frame(**f, now); !st) return st;
+    // The present after the poll: a live camera's frame may have arrived while an earlier frame of this
+    // step was processed (a simulated or replayed Timeline does not move within a step).
+    if (auto st = handle_frame(**f, std::max(now, timeline_.now())); !st) return st;
   }
   if (now >= control_time(control_index_)) {
     if (auto st = control_step(now); !st) return st;

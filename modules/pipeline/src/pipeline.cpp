@@ -238,7 +238,9 @@ Result<FrameOutput> Pipeline::process_frame(const FrameInput& frame, Timestamp t
                       "Pipeline::process_frame: frame captured at " + std::to_string(frame.t_capture.seconds()) +
                           " s is not after the previous one (" + std::to_string(last_frame_t_.seconds()) + " s)");
   if (t_now < frame.t_capture)
-    return make_error(ErrorCode::kInvalidArgument, "Pipeline::process_frame: t_now is before the frame's capture time");
+    return make_error(ErrorCode::kInvalidArgument, "Pipeline::process_frame: t_now (" + std::to_string(t_now.seconds()) +
+                                                       " s) is before the frame's capture time (" +
+                                                       std::to_string(frame.t_capture.seconds()) + " s)");
   have_frame_ = true;
   last_frame_t_ = frame.t_capture;
 

@@ -82,7 +82,11 @@ struct SitlSession::Impl {
     if (f.msgid == ml::CommandAck::kId) {
       const auto a = f.as<ml::CommandAck>();
       if (a.command == ml::MAV_CMD_CAMERA_TRACK_RECTANGLE && a.target_system == params.gcs_sysid) {
-        if (a.result == ml::MAV_RESULT_ACCEPTED) result.stats.selection_acked = true;
+        if (a.result == ml::MAV_RESULT_ACCEPTED) {
+          result.stats.selection_acked = true;
+        } else if (a.result != ml::MAV_RESULT_IN_PROGRESS) {
+          selection_sent = false;  // rejected (too late for its frame, ...): a fresh box at the next frame
+        }
         return;
       }
     }
@@ -116,7 +120,10 @@ struct SitlSession::Impl {
   }
 
   void maybe_select(const sim::SimFrame& f) {
+    // The operator selects once the companion flies the vehicle (armed, in OFFBOARD / GUIDED), as one
+    // would on a ground station; and sends again when no final answer came within a second.
     if (!params.operator_selects || result.stats.selection_acked || companion_sysid == 0) return;
+    if (!emulator.armed() || !autopilot::is_guided(params.emulator.personality, emulator.custom_mode())) return;
     const Timestamp now = steady.now();
     if (selection_sent && now - last_selection_tx < std::chrono::seconds(1)) return;
     const auto box = operator_box(f.target, sim->camera(), params.selection);

@@ -26,6 +26,9 @@ TEST(Sitl, ACompanionArmsSwitchesToOffboardFliesAndItsDeathMakesTheVehicleHold) 
   std::thread sim_thread([&] { result = (*session)->run(); });
 
   const SteadyClock clock;
+  std::vector<onboard::AttitudeSample> attitude;
+  std::vector<onboard::PositionSample> positions;
+  Timestamp t_loop_end;
   {
     auto vehicle = autopilot::MavlinkVehicle::create({}, std::move(*companion_transport), clock);
     ASSERT_TRUE(vehicle.ok());
@@ -40,10 +43,18 @@ TEST(Sitl, ACompanionArmsSwitchesToOffboardFliesAndItsDeathMakesTheVehicleHold) 
       s.t = clock.now();
       s.frame = onboard::VelocityFrame::kWorldNed;
       s.v_m_s = Vec3(1.0, 0.0, 0.0);
+      s.yaw_rate_rad_s = 0.3;
       s.altitude_m = sc.vehicle.initial.altitude_m;
       ASSERT_TRUE(v.send_velocity(s).ok());
       ASSERT_TRUE(v.service(std::chrono::milliseconds(20)).ok());
+      const onboard::Telemetry tm = v.poll_telemetry();
+      for (const auto& a : tm.attitude) {
+        if (!attitude.empty()) EXPECT_GT(a.t, attitude.back().t);
+        attitude.push_back(a);
+      }
+      for (const auto& p : tm.position) positions.push_back(p);
     }
+    t_loop_end = clock.now();
     EXPECT_TRUE(v.connected());
     EXPECT_GT(v.counters().setpoints_sent, 20u);
   }  // the companion dies here: nothing more is sent
@@ -62,6 +73,14 @@ TEST(Sitl, ACompanionArmsSwitchesToOffboardFliesAndItsDeathMakesTheVehicleHold) 
   EXPECT_TRUE(r.stats.armed);
   EXPECT_TRUE(r.stats.companion_heard);
   EXPECT_GT(r.stats.frames_rx, 20);
+  // The telemetry the companion got is the vehicle's: it turned at the commanded rate and flew north.
+  ASSERT_GT(attitude.size(), 40u);
+  ASSERT_GT(positions.size(), 40u);
+  const double turned = attitude.back().ypr_rad.x() - attitude.front().ypr_rad.x();
+  EXPECT_GT(turned, 0.3);
+  EXPECT_GT(positions.back().p_world_m.x() - positions.front().p_world_m.x(), 0.5);
+  // Stamped on our clock within the link's delay of when they were measured.
+  EXPECT_LT((t_loop_end - attitude.back().t).count() * 1e-9, 0.5);
 }
 
 }  // namespace

@@ -33,8 +33,10 @@
 //
 // The operator's selection may come over the link, the way a ground station asks a tracking camera:
 // MAV_CMD_CAMERA_TRACK_RECTANGLE (normalised corners) and MAV_CMD_CAMERA_STOP_TRACKING addressed to our
-// system and component (or to all), from any system (a GCS has its own system id), answered with
-// COMMAND_ACK (DENIED for a rectangle that is not inside the image); take_track_request() hands them on.
+// system and component (or to all), from any system (a GCS has its own system id). A rectangle that is
+// not inside the image is answered DENIED at once; a valid one IN_PROGRESS, and take_track_request()
+// hands it on; whoever applies it to a frame gives the final answer with answer_track_request()
+// (ACCEPTED, or TEMPORARILY_REJECTED when it came too late for the frames: the GCS sends it again).
 //
 // Threads: none inside. service(), called by every method and by the app's loop between frames, reads
 // the transport and sends what is due; the time-outs read the injected Clock, so tests step a FakeClock
@@ -117,6 +119,7 @@ struct TrackRequest {
   bool stop = false;                 // stop tracking (else: track this rectangle)
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // normalised corners: top left, bottom right (0..1)
   uint8_t from_sysid = 0, from_compid = 0;
+  uint16_t command = 0;
 };
 
 // Called with every frame sent (outgoing) and received, whole, as on the wire (flight logs).
@@ -162,6 +165,8 @@ class MavlinkVehicle final : public onboard::VehicleLink {
 
   // The latest operator request not yet taken (a newer one replaces it).
   std::optional<TrackRequest> take_track_request() { return std::exchange(track_request_, std::nullopt); }
+  // The final COMMAND_ACK of a request take_track_request() gave (MAV_RESULT_ACCEPTED, ..._TEMPORARILY_REJECTED).
+  Status answer_track_request(const TrackRequest& request, uint8_t mav_result);
   // Every frame sent and received from now on goes to `logger` too (empty: none).
   void set_frame_logger(FrameLogger logger) { logger_ = std::move(logger); }
 

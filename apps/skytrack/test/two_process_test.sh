@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The seed-000 system as two processes over the real protocols on loopback (issue 13 item 4):
+# `skytrack sim --mavlink` (the simulator as a PX4-like vehicle, its camera as H.264 RTP) and
+# `skytrack follow` (the onboard job), then `skytrack follow` is killed mid-flight (SIGKILL: no chance to
+# release the vehicle) and the emulated vehicle must hold by its own offboard-loss failsafe, not fly on.
+# Checks: the companion connected, armed, switched to OFFBOARD, got the operator's selection over
+# MAVLink, tracked the frames it received, and the vehicle ended in AUTO.LOITER at rest.
+# Usage: two_process_test.sh SKYTRACK_BIN WORK_DIR. Exit 77: skipped (GStreamer's H.264 plugins missing).
+set -euo pipefail
+BIN="$1"
+WORK="$2"
+if ! command -v gst-inspect-1.0 >/dev/null || ! gst-inspect-1.0 avdec_h264 >/dev/null 2>&1 || ! gst-inspect-1.0 rtph264depay >/dev/null 2>&1; then
+  echo "SKIP: GStreamer's H.264 receive plugins are missing (Debian: gstreamer1.0-plugins-good gstreamer1.0-libav gstreamer1.0-tools; scripts/install-deps.sh installs them)"
+  exit 77
+fi
+rm -rf "$WORK" && mkdir -p "$WORK"
+# Ports from the process id, so that parallel runs on one machine do not meet.
+MAV_PORT=$((20000 + ($$ % 20000)))
+VID_PORT=$((MAV_PORT + 2))
+"$BIN" sim --seed 1 --duration 22 --mavlink "udpout://127.0.0.1:$MAV_PORT" --video-out "udp://127.0.0.1:$VID_PORT" \
+  --output "$WORK/sim" --companion-log "$WORK/follow" -q > "$WORK/sim.out" 2> "$WORK/sim.err" &
+SIM=$!
+# The companion set-up is written before the flight starts.
+for _ in $(seq 1 100); do [ -f "$WORK/sim/companion.yaml" ] && break; sleep 0.1; done
+"$BIN" follow --vehicle "udp://127.0.0.1:$MAV_PORT" --video "udp://:$VID_PORT" --arm --config "$WORK/sim/companion.yaml" \
+  --output "$WORK/follow" -q > "$WORK/follow.out" 2> "$WORK/follow.err" &
+FOLLOW=$!
+sleep 12
+kill -0 "$FOLLOW" || { echo "FAIL: skytrack follow ended early:"; tail -5 "$WORK/follow.err"; kill "$SIM"; exit 1; }
+kill -KILL "$FOLLOW"
+wait "$FOLLOW" 2>/dev/null || true
+wait "$SIM" || { echo "FAIL: skytrack sim --mavlink failed:"; tail -5 "$WORK/sim.err"; exit 1; }
+python3 - "$WORK" <<'PY'
+import csv, json, math, sys
+work = sys.argv[1]
+s = json.load(open(f"{work}/sim/summary.json"))
+st, tp = s["sitl"], s.get("two_process", {})
+fails = []
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok: fails.append(what)
+check(st["companion_heard"], "the companion was heard")
+check(st["selection_acked"], "the operator's selection (MAV_CMD_CAMERA_TRACK_RECTANGLE) was accepted")
+check(st["armed"], "the vehicle was armed")
+check(st["failsafes"] >= 1, f"the offboard-loss failsafe fired after the companion died ({st['failsafes']})")
+check(st["final_mode"] == "AUTO.LOITER", f"the vehicle ended holding (mode {st['final_mode']})")
+rows = list(csv.DictReader(open(f"{work}/sim/sitl_control.csv")))
+last = rows[-1]
+speed = math.hypot(float(last["uav_vn_m_s"]), float(last["uav_ve_m_s"]))
+check(speed < 0.3, f"the vehicle is at rest at the end ({speed:.2f} m/s)")
+# Before the kill: the companion flew it (set-points made it move or turn) and tracked what it saw.
+check(tp.get("companion_frames", 0) > 150, f"the companion processed frames ({tp.get('companion_frames', 0)})")
+check(tp.get("matched_frames", 0) >= 0.9 * max(1, tp.get("companion_frames", 0) - 2), "its frames match the simulator's captures")
+check(tp.get("frames_tracked_fraction", 0) > 0.5, f"it tracked the target in its frames ({tp.get('frames_tracked_fraction', 0):.3f})")
+yaws = [float(r["uav_yaw_deg"]) for r in rows]
+moved = max(yaws) - min(yaws) > 2 or max(float(r["uav_n_m"]) for r in rows) - min(float(r["uav_n_m"]) for r in rows) > 0.5
+check(moved, "the companion's set-points flew the vehicle")
+sys.exit(1 if fails else 0)
+PY
