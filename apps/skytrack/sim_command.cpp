@@ -518,6 +518,7 @@ int run_sitl(const SimOptions& o) {
       j["two_process"] = closed_loop::metrics_json(joined->metrics);
       j["two_process"]["companion_frames"] = joined->companion_frames;
       j["two_process"]["matched_frames"] = joined->matched;
+      j["two_process"]["scored_until_s"] = joined->t_end_s;
     } else {
       j["two_process_error"] = joined.error().message;
       std::cerr << "skytrack sim: --companion-log: " << joined.error().message << "\n";

@@ -31,7 +31,7 @@ skytrack_add_module(NAME mavlink
 target_include_directories(skytrack_mavlink PUBLIC ${MAVLINK_GEN_DIR})
 
 skytrack_add_test(NAME mavlink_test
-  SOURCES test/codec_test.cpp test/transport_test.cpp test/peer_test.cpp
+  SOURCES test/codec_test.cpp test/transport_test.cpp test/peer_test.cpp test/tlog_test.cpp
   DEPS skytrack::mavlink skytrack::io)
 
 skytrack_add_benchmark(NAME mavlink_bench

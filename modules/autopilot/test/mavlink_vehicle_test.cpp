@@ -372,6 +372,66 @@ TEST(MavlinkVehicle, TheTargetGoesOutAsFollowTargetPlacedFromHome) {
   EXPECT_EQ(ft[0].est_capabilities, 3);
 }
 
+TEST(MavlinkVehicle, AGroundStationsTrackRectangleIsTakenAndAnsweredInTwoSteps) {
+  Rig rig;
+  ASSERT_TRUE(rig.vehicle->wait_for_autopilot(std::chrono::seconds(3)));
+  mavlink::CommandLong c;
+  c.target_system = 1;
+  c.target_component = 191;
+  c.command = mavlink::MAV_CMD_CAMERA_TRACK_RECTANGLE;
+  c.param1 = 0.25F;
+  c.param2 = 0.5F;
+  c.param3 = 0.5F;
+  c.param4 = 0.75F;
+  rig.autopilot->emit(c, 255, 190);  // from a ground station: another system, not ignored for this
+  rig.run_for(0.05);
+  auto r = rig.vehicle->take_track_request();
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->stop);
+  EXPECT_FLOAT_EQ(static_cast<float>(r->x0), 0.25F);
+  EXPECT_FLOAT_EQ(static_cast<float>(r->y1), 0.75F);
+  EXPECT_EQ(r->from_sysid, 255);
+  EXPECT_FALSE(rig.vehicle->take_track_request().has_value());  // taken once
+  auto acks = rig.sent<mavlink::CommandAck>();
+  ASSERT_EQ(acks.size(), 1U);
+  EXPECT_EQ(acks[0].result, mavlink::MAV_RESULT_IN_PROGRESS);
+  EXPECT_EQ(acks[0].target_system, 255);
+  ASSERT_TRUE(rig.vehicle->answer_track_request(*r, mavlink::MAV_RESULT_ACCEPTED).ok());
+  acks = rig.sent<mavlink::CommandAck>();
+  ASSERT_EQ(acks.size(), 2U);
+  EXPECT_EQ(acks[1].result, mavlink::MAV_RESULT_ACCEPTED);
+  EXPECT_EQ(acks[1].command, mavlink::MAV_CMD_CAMERA_TRACK_RECTANGLE);
+
+  // A rectangle that is not inside the image is denied at once and never handed on.
+  c.param3 = 1.5F;
+  rig.autopilot->emit(c, 255, 190);
+  rig.run_for(0.05);
+  EXPECT_FALSE(rig.vehicle->take_track_request().has_value());
+  acks = rig.sent<mavlink::CommandAck>();
+  EXPECT_EQ(acks.back().result, mavlink::MAV_RESULT_DENIED);
+  EXPECT_EQ(rig.vehicle->counters().track_requests_denied, 1U);
+  // One addressed to another component is not ours.
+  c.param3 = 0.5F;
+  c.target_component = 100;
+  rig.autopilot->emit(c, 255, 190);
+  rig.run_for(0.05);
+  EXPECT_FALSE(rig.vehicle->take_track_request().has_value());
+}
+
+TEST(MavlinkVehicle, EveryFrameSentAndReceivedReachesTheLogger) {
+  Rig rig;
+  int sent = 0, received = 0;
+  rig.vehicle->set_frame_logger([&](bool outgoing, std::span<const uint8_t> frame) {
+    ASSERT_FALSE(frame.empty());
+    EXPECT_EQ(frame[0], 0xFD);  // whole MAVLink 2 frames
+    (outgoing ? sent : received)++;
+  });
+  ASSERT_TRUE(rig.vehicle->wait_for_autopilot(std::chrono::seconds(3)));
+  rig.run_for(2.0);
+  EXPECT_EQ(static_cast<uint64_t>(sent), rig.vehicle->counters().sent);
+  EXPECT_GE(received, 2);
+}
+
 TEST(MavlinkVehicle, InvalidLimitsAreRefused) {
   MavlinkVehicleParams params;
   params.min_altitude_m = 10.0;

@@ -96,7 +96,18 @@ Result<TwoProcessJoin> evaluate_two_process(const SitlResult& sim, const std::st
     r.correct = closed_loop::output_on_target(r, eval);
     ++j.matched;
   }
-  j.metrics = closed_loop::compute_metrics(frames, sim.control, eval);
+  // Scored while the companion flew: up to the capture of its last matched frame (after it the vehicle
+  // holds by itself, which is the failsafe's business, not the pipeline's).
+  double t_end_s = 0.0;
+  for (const auto& f : frames)
+    if (f.processed) t_end_s = std::max(t_end_s, f.t_capture_s);
+  std::vector<closed_loop::ControlRecord> control;
+  for (const auto& c : sim.control)
+    if (c.t_s <= t_end_s) control.push_back(c);
+  frames.erase(std::remove_if(frames.begin(), frames.end(), [&](const auto& f) { return f.t_capture_s > t_end_s; }),
+               frames.end());
+  j.t_end_s = t_end_s;
+  j.metrics = closed_loop::compute_metrics(frames, control, eval);
   return j;
 }
 

@@ -122,9 +122,11 @@ CompanionProfile companion_profile(const sim::Scenario& scenario, const closed_l
 // The companion's per-frame log (onboard::CsvLog's pipeline_frames.csv, times on the same steady clock)
 // joined to the simulator's captures: each companion frame is the latest capture sent no later than its
 // arrival (t_capture + latency) and within max_gap_s of it. Gives the closed loop's metrics as the lockstep
-// run computes them. Errors: a file is missing or malformed.
+// run computes them, over the time the companion flew (up to the capture of its last matched frame).
+// Errors: a file is missing or malformed.
 struct TwoProcessJoin {
   closed_loop::RunMetrics metrics;
+  double t_end_s = 0.0;           // simulated time the scoring ends
   int64_t companion_frames = 0;
   int64_t matched = 0;
 };
