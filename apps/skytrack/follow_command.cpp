@@ -133,14 +133,17 @@ double percentile(std::vector<double> v, double q) {
 }
 
 // Latency of each processed frame from its arrival to its gimbal set-point on the wire (the runner sends
-// it before the observers see the frame), the annotated video and the terminal's status line.
+// it before the observers see the frame), the annotated video, the terminal's status line, and the
+// target's estimate to the autopilot as FOLLOW_TARGET at the control rate (for its own follow mode and
+// for a ground station's map).
 class FollowObserver final : public onboard::RunnerObserver {
  public:
-  FollowObserver(const FollowOptions& o, const autopilot::MavlinkVehicle& v, const onboard::LiveCamera& cam, double latency_s)
+  FollowObserver(const FollowOptions& o, autopilot::MavlinkVehicle& v, const onboard::LiveCamera& cam, double latency_s)
       : o_(o), vehicle_(v), camera_(cam), latency_s_(latency_s), tty_(isatty(STDERR_FILENO) != 0) {}
   std::optional<io::VideoWriter> video;
   std::string video_error;
   std::vector<double> latency_ms;
+  int64_t targets_sent = 0;
 
   void on_frame(const onboard::FrameEvent& e) override {
     const Timestamp arrival = e.frame->t_capture + from_seconds(latency_s_);
@@ -181,6 +184,10 @@ class FollowObserver final : public onboard::RunnerObserver {
   }
   void on_control(const onboard::ControlEvent& e) override {
     mode_ = e.output ? control::to_string(e.output->follower.mode) : "hold";
+    if (e.output && e.output->estimate_valid) {
+      const Vec2 p = e.output->estimate.p_world_m(), v = e.output->estimate.v_world_m_s();
+      if (auto st = vehicle_.send_target(e.t, Vec3(p.x(), p.y(), 0.0), Vec3(v.x(), v.y(), 0.0)); st) ++targets_sent;
+    }
     status_line();
   }
   void end() {
@@ -207,7 +214,7 @@ class FollowObserver final : public onboard::RunnerObserver {
   }
 
   const FollowOptions& o_;
-  const autopilot::MavlinkVehicle& vehicle_;
+  autopilot::MavlinkVehicle& vehicle_;
   const onboard::LiveCamera& camera_;
   double latency_s_;
   bool tty_;
@@ -398,6 +405,7 @@ int run_follow(const FollowOptions& o) {
                {"geofence_clamps", c.geofence_clamps},
                {"heartbeat_losses", c.heartbeat_losses},
                {"track_requests", c.track_requests},
+               {"follow_target_sent", observer.targets_sent},
                {"bad_crc", vehicle.parser().stats().bad_crc},
                {"garbage_bytes", vehicle.parser().stats().garbage_bytes}};
   const auto cs = camera.stats();

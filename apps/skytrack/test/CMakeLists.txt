@@ -27,8 +27,16 @@ skytrack_add_test(NAME skytrack_bench_cli_test
 target_compile_definitions(skytrack_bench_cli_test PRIVATE SKYTRACK_BIN="$<TARGET_FILE:skytrack>")
 add_dependencies(skytrack_bench_cli_test skytrack)
 
-# Two processes over MAVLink and RTP on loopback in real time (about 25 s): serial, so that the CPU it
-# needs is its own.
-add_test(NAME skytrack_two_process_test
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_process_test.sh $<TARGET_FILE:skytrack> ${CMAKE_CURRENT_BINARY_DIR}/two_process)
-set_tests_properties(skytrack_two_process_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS realtime)
+# Two processes over MAVLink and RTP on loopback in real time (about 25 s each): serial, so that the CPU
+# they need is their own. KILL: the vehicle's failsafe holds it; TERM: follow releases it to hold.
+foreach(sig KILL TERM)
+  add_test(NAME skytrack_two_process_${sig}_test
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_process_test.sh $<TARGET_FILE:skytrack> ${CMAKE_CURRENT_BINARY_DIR}/two_process_${sig} ${sig})
+  set_tests_properties(skytrack_two_process_${sig}_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS realtime)
+endforeach()
+
+skytrack_add_test(NAME skytrack_follow_cli_test
+  SOURCES follow_cli_test.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(skytrack_follow_cli_test PRIVATE SKYTRACK_BIN="$<TARGET_FILE:skytrack>")
+add_dependencies(skytrack_follow_cli_test skytrack)

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # The seed-000 system as two processes over the real protocols on loopback (issue 13 item 4):
 # `skytrack sim --mavlink` (the simulator as a PX4-like vehicle, its camera as H.264 RTP) and
-# `skytrack follow` (the onboard job), then `skytrack follow` is killed mid-flight (SIGKILL: no chance to
-# release the vehicle) and the emulated vehicle must hold by its own offboard-loss failsafe, not fly on.
+# `skytrack follow` (the onboard job); then `skytrack follow` is stopped mid-flight:
+#   KILL: SIGKILL, no chance to release the vehicle: the emulated vehicle must hold by its own
+#         offboard-loss failsafe (PX4's COM_OF_LOSS_T), not fly on;
+#   TERM: SIGTERM (as Ctrl-C): follow switches the vehicle to hold itself before it exits (no failsafe).
 # Checks: the companion connected, armed, switched to OFFBOARD, got the operator's selection over
 # MAVLink, tracked the frames it received, and the vehicle ended in AUTO.LOITER at rest.
-# Usage: two_process_test.sh SKYTRACK_BIN WORK_DIR. Exit 77: skipped (GStreamer's H.264 plugins missing).
+# Usage: two_process_test.sh SKYTRACK_BIN WORK_DIR KILL|TERM. Exit 77: skipped (GStreamer's H.264 plugins missing).
 set -euo pipefail
 BIN="$1"
 WORK="$2"
+SIGNAL="${3:-KILL}"
 if ! command -v gst-inspect-1.0 >/dev/null || ! gst-inspect-1.0 avdec_h264 >/dev/null 2>&1 || ! gst-inspect-1.0 rtph264depay >/dev/null 2>&1; then
   echo "SKIP: GStreamer's H.264 receive plugins are missing (Debian: gstreamer1.0-plugins-good gstreamer1.0-libav gstreamer1.0-tools; scripts/install-deps.sh installs them)"
   exit 77
@@ -17,7 +20,7 @@ rm -rf "$WORK" && mkdir -p "$WORK"
 # Ports from the process id, so that parallel runs on one machine do not meet.
 MAV_PORT=$((20000 + ($$ % 20000)))
 VID_PORT=$((MAV_PORT + 2))
-"$BIN" sim --seed 1 --duration 22 --mavlink "udpout://127.0.0.1:$MAV_PORT" --video-out "udp://127.0.0.1:$VID_PORT" \
+"$BIN" sim --seed 1 --duration 120 --mavlink "udpout://127.0.0.1:$MAV_PORT" --video-out "udp://127.0.0.1:$VID_PORT" \
   --output "$WORK/sim" --companion-log "$WORK/follow" -q > "$WORK/sim.out" 2> "$WORK/sim.err" &
 SIM=$!
 # The companion set-up is written before the flight starts.
@@ -25,14 +28,23 @@ for _ in $(seq 1 100); do [ -f "$WORK/sim/companion.yaml" ] && break; sleep 0.1;
 "$BIN" follow --vehicle "udp://127.0.0.1:$MAV_PORT" --video "udp://:$VID_PORT" --arm --config "$WORK/sim/companion.yaml" \
   --output "$WORK/follow" -q > "$WORK/follow.out" 2> "$WORK/follow.err" &
 FOLLOW=$!
-sleep 12
+# Until the companion has tracked 150 frames (5 s at 30 Hz), however long the start takes on a loaded machine.
+for _ in $(seq 1 600); do
+  [ -f "$WORK/follow/pipeline_frames.csv" ] && [ "$(grep -c tracking "$WORK/follow/pipeline_frames.csv" || true)" -ge 150 ] && break
+  kill -0 "$FOLLOW" 2>/dev/null || break
+  sleep 0.1
+done
 kill -0 "$FOLLOW" || { echo "FAIL: skytrack follow ended early:"; tail -5 "$WORK/follow.err"; kill "$SIM"; exit 1; }
-kill -KILL "$FOLLOW"
+kill "-$SIGNAL" "$FOLLOW"
 wait "$FOLLOW" 2>/dev/null || true
+# The vehicle's answer to the companion's end takes 1 s (the failsafe) and then it slows down: 4 s, then
+# the simulator is stopped as Ctrl-C would (it writes everything it recorded).
+sleep 4
+kill -TERM "$SIM"
 wait "$SIM" || { echo "FAIL: skytrack sim --mavlink failed:"; tail -5 "$WORK/sim.err"; exit 1; }
-python3 - "$WORK" <<'PY'
+python3 - "$WORK" "$SIGNAL" <<'PY'
 import csv, json, math, sys
-work = sys.argv[1]
+work, signal = sys.argv[1], sys.argv[2]
 s = json.load(open(f"{work}/sim/summary.json"))
 st, tp = s["sitl"], s.get("two_process", {})
 fails = []
@@ -42,7 +54,13 @@ def check(ok, what):
 check(st["companion_heard"], "the companion was heard")
 check(st["selection_acked"], "the operator's selection (MAV_CMD_CAMERA_TRACK_RECTANGLE) was accepted")
 check(st["armed"], "the vehicle was armed")
-check(st["failsafes"] >= 1, f"the offboard-loss failsafe fired after the companion died ({st['failsafes']})")
+if signal == "KILL":
+    check(st["failsafes"] >= 1, f"the offboard-loss failsafe fired after the companion died ({st['failsafes']})")
+else:
+    f = json.load(open(f"{work}/follow/summary.json"))
+    check(f["ended_by"] == "signal 15", f"follow stopped on SIGTERM ({f['ended_by']})")
+    check(f["released_to_hold"] == "accepted", f"follow switched the vehicle to hold ({f['released_to_hold']})")
+    check(st["failsafes"] == 0, f"so no failsafe was needed ({st['failsafes']})")
 check(st["final_mode"] == "AUTO.LOITER", f"the vehicle ended holding (mode {st['final_mode']})")
 rows = list(csv.DictReader(open(f"{work}/sim/sitl_control.csv")))
 last = rows[-1]
