@@ -8,6 +8,7 @@ add_executable(skytrack
   bench_command.cpp
   sim_command.cpp
   follow_command.cpp
+  tlog_command.cpp
   cli_parse.cpp
   video_sources.cpp
 )

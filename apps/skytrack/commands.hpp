@@ -27,6 +27,7 @@ void add_bench_command(CLI::App& app, CommandRun& run);
 void add_trackers_command(CLI::App& app, CommandRun& run);
 void add_sim_command(CLI::App& app, CommandRun& run);
 void add_follow_command(CLI::App& app, CommandRun& run);
+void add_tlog_command(CLI::App& app, CommandRun& run);
 
 // "x,y,w,h" in pixels with finite numbers and a positive size; nullopt otherwise.
 std::optional<cv::Rect2d> parse_roi(const std::string& text);

@@ -42,6 +42,7 @@ wait "$FOLLOW" 2>/dev/null || true
 sleep 4
 kill -TERM "$SIM"
 wait "$SIM" || { echo "FAIL: skytrack sim --mavlink failed:"; tail -5 "$WORK/sim.err"; exit 1; }
+"$BIN" tlog "$WORK/follow/flight.tlog" > "$WORK/tlog.txt"
 python3 - "$WORK" "$SIGNAL" <<'PY'
 import csv, json, math, sys
 work, signal = sys.argv[1], sys.argv[2]
@@ -73,5 +74,14 @@ check(tp.get("frames_tracked_fraction", 0) > 0.5, f"it tracked the target in its
 yaws = [float(r["uav_yaw_deg"]) for r in rows]
 moved = max(yaws) - min(yaws) > 2 or max(float(r["uav_n_m"]) for r in rows) - min(float(r["uav_n_m"]) for r in rows) > 0.5
 check(moved, "the companion's set-points flew the vehicle")
+# The flight log has every frame: the set-points streamed at 20 Hz or more, and none were lost on loopback.
+rates = {}
+for line in open(f"{work}/tlog.txt"):
+    p = line.split()
+    if len(p) == 5 and p[0].isdigit():
+        rates[(p[0], p[1], p[2])] = float(p[4])
+sp = rates.get(("1", "191", "SET_POSITION_TARGET_LOCAL_NED"), 0.0)
+check(sp >= 18.0, f"the flight log shows set-points at {sp:.1f} Hz")
+check(rates.get(("1", "1", "HEARTBEAT"), 0.0) > 0.5, "and the autopilot's heartbeats")
 sys.exit(1 if fails else 0)
 PY
