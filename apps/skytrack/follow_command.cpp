@@ -118,6 +118,7 @@ class FollowTimeline final : public onboard::Timeline {
     if (StopSignals::received() != 0) return false;
     return real_.wait_until(deadline);
   }
+  void notify() { real_.notify(); }
 
  private:
   onboard::RealTimeline real_;
@@ -356,6 +357,7 @@ int run_follow(const FollowOptions& o) {
     selector = std::make_unique<LinkSelection>(vehicle, cfg.camera.latency_s);
   if (!roi && !o.quiet) std::cerr << "skytrack follow: waiting for the target's selection from the ground station\n";
   FollowTimeline timeline(cfg.runner.max_duration_s);
+  camera.set_on_frame([&timeline] { timeline.notify(); });  // a frame is worked on as it arrives
   auto runner = onboard::OnboardRunner::create(cfg.runner, cfg.pipeline, cfg.nav, std::move(*tracker), timeline, camera,
                                                vehicle, *selector);
   if (!runner) {
@@ -382,6 +384,7 @@ int run_follow(const FollowOptions& o) {
   (*runner)->add_observer(&observer);
   for (const auto& ov : (*runner)->overrides()) std::cerr << "skytrack follow: the vehicle and camera set " << ov << "\n";
   auto stats = (*runner)->run();
+  camera.set_on_frame({});  // the timeline goes before the camera
   observer.end();
   // Leave guided control whatever ended the run (its end, Ctrl-C, SIGTERM, an error): hold / loiter.
   const onboard::CommandResult released = vehicle.release();

@@ -78,6 +78,8 @@ void LiveCamera::read_loop() {
       std::lock_guard lock(mutex_);
       if (latest_) ++stats_.dropped;
       latest_ = std::move(cf);
+      // Under the lock, so that set_on_frame({}) returns only when no call is under way.
+      if (on_frame_) on_frame_();
     }
     cv_.notify_all();
   }

@@ -20,8 +20,21 @@ Result<bool> RealTimeline::wait_until(Timestamp deadline) {
   if (stop_.load()) return false;
   const Timestamp now = clock_.now();
   if (max_duration_ > Duration::zero() && now - start_ >= max_duration_) return false;
-  if (deadline > now) std::this_thread::sleep_for(std::min<Duration>(deadline - now, poll_period_));
+  if (deadline > now) {
+    const auto wait = std::min<Duration>(deadline - now, poll_period_);
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, wait, [this] { return notified_; });
+    notified_ = false;
+  }
   return !stop_.load();
+}
+
+void RealTimeline::notify() {
+  {
+    std::lock_guard lock(mutex_);
+    notified_ = true;
+  }
+  cv_.notify_all();
 }
 
 }  // namespace skytrack::onboard

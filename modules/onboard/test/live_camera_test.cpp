@@ -1,7 +1,9 @@
 #include "skytrack/onboard/live_camera.hpp"
+#include "skytrack/onboard/timeline.hpp"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -107,6 +109,40 @@ TEST(LiveCamera, NoFrameIsAClearError) {
   ASSERT_FALSE(cam.ok());
   EXPECT_NE(cam.error().message.find("fake stream"), std::string::npos);
   EXPECT_FALSE(LiveCamera::create(nullptr, std::nullopt, p).ok());
+}
+
+}  // namespace
+}  // namespace skytrack::onboard
+
+namespace skytrack::onboard {
+namespace {
+
+TEST(RealTimeline, ANotifyEndsTheWaitAtOnce) {
+  RealTimeline t(from_seconds(5.0));
+  const SteadyClock clock;
+  std::thread other([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    t.notify();
+  });
+  const Timestamp t0 = clock.now();
+  auto more = t.wait_until(t0 + from_seconds(5.0));
+  other.join();
+  ASSERT_TRUE(more.ok());
+  EXPECT_TRUE(*more);
+  EXPECT_LT((clock.now() - t0).count() * 1e-9, 2.0);  // not the 5 s poll period
+}
+
+TEST(LiveCamera, CallsBackOnEveryFrameUntilUnset) {
+  std::atomic<int> calls{0};
+  auto cam = LiveCamera::create(std::make_unique<FakeStream>(5, std::chrono::milliseconds(10)), std::nullopt, {});
+  ASSERT_TRUE(cam.ok());
+  (*cam)->set_on_frame([&] { ++calls; });
+  while (!(*cam)->finished()) {
+    (void)(*cam)->poll();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  (*cam)->set_on_frame({});
+  EXPECT_GE(calls.load(), 3);  // the first frame may have come before the callback was set
 }
 
 }  // namespace

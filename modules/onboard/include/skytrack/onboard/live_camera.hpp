@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -62,6 +63,13 @@ class LiveCamera final : public CameraSource {
   [[nodiscard]] std::string describe() const override { return description_; }
 
   [[nodiscard]] LiveCameraStats stats() const;
+  // Called on the reader thread after each new frame, under the camera's lock (keep it short: e.g.
+  // RealTimeline::notify, so that the runner wakes at once rather than at its next poll). Once
+  // set_on_frame({}) returned, it is no longer called.
+  void set_on_frame(std::function<void()> f) {
+    std::lock_guard lock(mutex_);
+    on_frame_ = std::move(f);
+  }
   // Why the reader stopped ("" while it runs or at a clean end of a file).
   [[nodiscard]] std::string reader_error() const;
 
@@ -82,6 +90,7 @@ class LiveCamera final : public CameraSource {
   std::string error_;
   LiveCameraStats stats_;
   int64_t pending_errors_ = 0;
+  std::function<void()> on_frame_;
 };
 
 }  // namespace skytrack::onboard

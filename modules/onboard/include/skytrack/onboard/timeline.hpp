@@ -5,6 +5,8 @@
 // steady clock. Every source the runner reads stamps its data on the same clock.
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 
 #include "skytrack/core/result.hpp"
 #include "skytrack/core/time.hpp"
@@ -33,14 +35,17 @@ class SteppedTimeline final : public Timeline {
 };
 
 // The steady clock, for live vehicles: sleeps until the deadline, at most poll_period at a time so that
-// sources that receive on their own threads are looked at promptly. Ends when stop() is called (a signal
-// handler may call it) or after max_duration (zero: no limit).
+// sources that receive on their own threads are looked at promptly, and wakes at once when such a
+// source calls notify() (a camera's reader thread when a frame arrived). Ends when stop() is called (a
+// signal handler may call it) or after max_duration (zero: no limit).
 class RealTimeline final : public Timeline {
  public:
   explicit RealTimeline(Duration poll_period = from_seconds(0.002), Duration max_duration = Duration::zero());
   [[nodiscard]] Timestamp now() const override { return clock_.now(); }
   Result<bool> wait_until(Timestamp deadline) override;
   void stop() { stop_.store(true); }
+  // Thread-safe: the current or next wait returns now.
+  void notify();
 
  private:
   SteadyClock clock_;
@@ -48,6 +53,9 @@ class RealTimeline final : public Timeline {
   Duration max_duration_;
   Timestamp start_;
   std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool notified_ = false;
 };
 
 }  // namespace skytrack::onboard
