@@ -4,6 +4,7 @@
 #   vision, estimation, control <- pipeline <- onboard (the runner; io for videos)
 #   core <- mavlink (the MAVLink 2 codec, generated from third_party/mavlink)
 #   onboard, mavlink <- autopilot (PX4/ArduPilot as a VehicleLink)
+#   core <- ardrone (the AR.Drone 2.0 protocol: AT commands, navdata, PaVE)
 #   onboard, sim <- closed_loop (the simulator adapters) <- apps
 add_subdirectory(core)
 add_subdirectory(io)
@@ -18,3 +19,4 @@ add_subdirectory(pipeline)
 add_subdirectory(onboard)
 add_subdirectory(mavlink)
 add_subdirectory(autopilot)
+add_subdirectory(ardrone)

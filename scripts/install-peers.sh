@@ -8,7 +8,7 @@ if ! command -v npm >/dev/null 2>&1; then
   echo "install-peers: npm not found; the peer tests will skip" >&2
   exit 0
 fi
-for dir in modules/mavlink/test/peer; do
+for dir in modules/mavlink/test/peer modules/ardrone/test/peer; do
   stamp="$dir/node_modules/.skytrack-lock.sha256"
   want=$(sha256sum "$dir/package-lock.json" | cut -d' ' -f1)
   if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
