@@ -16,5 +16,11 @@ target_include_directories(fuzz_scenario_yaml PRIVATE ${PROJECT_SOURCE_DIR}/modu
 
 skytrack_add_fuzzer(NAME camera_calibration SOURCES camera_calibration_fuzz.cpp DEPS skytrack::core)
 
+# The AR.Drone 2.0 protocol parsers (issue 14 item 3): navdata datagrams, the PaVE video stream, AT
+# command datagrams. Their seed corpora are made with our own encoders (not cut from ar-drone's captures).
+skytrack_add_fuzzer(NAME ardrone_navdata SOURCES ardrone_navdata_fuzz.cpp DEPS skytrack::ardrone)
+skytrack_add_fuzzer(NAME ardrone_pave SOURCES ardrone_pave_fuzz.cpp DEPS skytrack::ardrone)
+skytrack_add_fuzzer(NAME ardrone_at SOURCES ardrone_at_fuzz.cpp DEPS skytrack::ardrone)
+
 get_property(fuzzers GLOBAL PROPERTY SKYTRACK_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${fuzzers})
