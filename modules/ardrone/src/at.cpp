@@ -148,7 +148,10 @@ std::optional<int64_t> parse_int(std::string_view s) {
   int64_t v = 0;
   const char* b = s.data();
   const char* e = s.data() + s.size();
-  if (*b == '+') ++b;
+  if (*b == '+') {
+    ++b;
+    if (b == e || *b == '-') return std::nullopt;
+  }
   auto [p, ec] = std::from_chars(b, e, v);
   if (ec != std::errc() || p != e) return std::nullopt;
   return v;
@@ -180,6 +183,7 @@ std::optional<RawCommand> split_command(std::string_view line) {
       if (close == std::string_view::npos) return std::nullopt;
       arg.is_string = true;
       arg.text = std::string(rest.substr(1, close - 1));
+      if (arg.text.find('\n') != std::string::npos) return std::nullopt;  // as the encoder refuses to send
       rest.remove_prefix(close + 1);
       raw.args.push_back(std::move(arg));
       if (rest.empty()) return raw;
