@@ -5,6 +5,7 @@
 #   core <- mavlink (the MAVLink 2 codec, generated from third_party/mavlink)
 #   onboard, mavlink <- autopilot (PX4/ArduPilot as a VehicleLink)
 #   core <- ardrone (the AR.Drone 2.0 protocol: AT commands, navdata, PaVE)
+#   ardrone, onboard <- ardrone_link (ardrone/link: the AR.Drone as a VehicleLink over UDP)
 #   onboard, sim <- closed_loop (the simulator adapters) <- apps
 add_subdirectory(core)
 add_subdirectory(io)

@@ -1,0 +1,10 @@
+# The AR.Drone 2.0 as an onboard::VehicleLink over UDP: the adapter edge of the pure protocol target
+# (POSIX sockets here, nowhere else in modules/ardrone).
+skytrack_add_module(NAME ardrone_link
+  SOURCES src/udp.cpp src/vehicle.cpp
+  PUBLIC_DEPS skytrack::ardrone skytrack::onboard skytrack::core
+)
+
+skytrack_add_test(NAME ardrone_link_test
+  SOURCES test/vehicle_test.cpp
+  DEPS skytrack::ardrone_link)
