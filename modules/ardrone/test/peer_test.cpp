@@ -187,6 +187,104 @@ TEST(ArdronePeer, Pave68CaptureGivesTheSameFrames) {
   compare_pave("pave-68.bin");
 }
 
+// Our encoders against its parsers: what the emulator will send must read right to a real client.
+TEST(ArdronePeer, ItsParsersReadOurEncoders) {
+  SKIP_WITHOUT_PEER();
+  const fs::path dir = fs::temp_directory_path() / ("skytrack_ardrone_enc_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // Navdata: demo-mode packets with varied values, and one with every state bit set.
+  int packets = 0;
+  for (int k = 0; k < 6; ++k) {
+    Navdata nd;
+    nd.drone_state = k == 5 ? 0xFFFFFFFFu : (0x0F0F0F0Fu >> k) ^ (1u << (20 + k));
+    nd.sequence = 1000u + static_cast<uint32_t>(k) * 77u;
+    nd.vision_flag = static_cast<uint32_t>(k & 1);
+    NavdataDemo d;
+    d.ctrl_state = (static_cast<uint32_t>(k + 2) << 16) | static_cast<uint32_t>(k % 7);
+    d.battery_percent = 100u - static_cast<uint32_t>(k) * 17u;
+    d.theta_mdeg = -12345.5F + static_cast<float>(k) * 1000.25F;
+    d.phi_mdeg = 0.125F * static_cast<float>(k);
+    d.psi_mdeg = -179999.0F + static_cast<float>(k);
+    d.altitude_mm = 250 * k;
+    d.vx_mm_s = -1500.75F + static_cast<float>(k);
+    d.vy_mm_s = 33.3F * static_cast<float>(k);
+    d.vz_mm_s = -7.0F;
+    d.num_frames = static_cast<uint32_t>(k) * 3u;
+    d.drone_camera_trans[2] = -243.0F + static_cast<float>(k);
+    nd.demo = d;
+    if (k % 2 == 0) nd.time_raw = (static_cast<uint32_t>(k) << 21) | 999999u;
+    const std::vector<uint8_t> bytes = encode_navdata(nd);
+    const fs::path file = dir / ("navdata" + std::to_string(k) + ".bin");
+    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    const std::string text = run("node navdata.cjs '" + file.string() + "'");
+    ASSERT_FALSE(text.empty()) << "ar-drone's parser rejected our packet " << k;
+    const json peer = json::parse(text);
+    EXPECT_EQ(peer["sequence"].get<uint32_t>(), nd.sequence);
+    EXPECT_EQ(peer["vision_flag"].get<uint32_t>(), nd.vision_flag);
+    for (int bit = 0; bit < 32; ++bit)
+      EXPECT_EQ(peer["state_bits"][std::to_string(bit)]["value"].get<uint32_t>(), (nd.drone_state >> bit) & 1u) << k << " bit " << bit;
+    const json& pd = peer["demo"];
+    EXPECT_EQ(pd["fly_state"].get<uint32_t>(), d.ctrl_state & 0xFFFFu);
+    EXPECT_EQ(pd["control_state"].get<uint32_t>(), d.ctrl_state >> 16);
+    EXPECT_EQ(pd["battery_percent"].get<uint32_t>(), d.battery_percent);
+    EXPECT_EQ(pd["theta_deg"].get<double>(), static_cast<double>(d.theta_mdeg) / 1000.0);
+    EXPECT_EQ(pd["phi_deg"].get<double>(), static_cast<double>(d.phi_mdeg) / 1000.0);
+    EXPECT_EQ(pd["psi_deg"].get<double>(), static_cast<double>(d.psi_mdeg) / 1000.0);
+    EXPECT_EQ(pd["altitude_m"].get<double>(), d.altitude_mm / 1000.0);
+    EXPECT_EQ(pd["vx_mm_s"].get<double>(), static_cast<double>(d.vx_mm_s));
+    EXPECT_EQ(pd["vy_mm_s"].get<double>(), static_cast<double>(d.vy_mm_s));
+    EXPECT_EQ(pd["vz_mm_s"].get<double>(), static_cast<double>(d.vz_mm_s));
+    EXPECT_EQ(pd["frame_index"].get<uint32_t>(), d.num_frames);
+    EXPECT_EQ(pd["drone_camera_translation_z"].get<double>(), static_cast<double>(d.drone_camera_trans[2]));
+    EXPECT_EQ(peer.contains("time_ms"), nd.time_raw.has_value());
+    ++packets;
+  }
+  // PaVE: a stream of our headers (64 and 68 bytes) with dummy payloads.
+  std::vector<uint8_t> stream;
+  std::vector<PaveHeader> headers;
+  for (uint32_t f = 0; f < 12; ++f) {
+    PaveHeader h;
+    h.header_size = f % 3 == 0 ? 68 : 64;
+    h.payload_size = 500 + f * 321;
+    h.encoded_width_px = 640;
+    h.encoded_height_px = 368;
+    h.display_width_px = 640;
+    h.display_height_px = 360;
+    h.frame_number = 7000 + f;
+    h.timestamp_ms = 123456 + 33 * f;
+    h.frame_type = static_cast<uint8_t>(f % 4 == 0 ? PaveFrameType::kIdr : PaveFrameType::kP);
+    h.stream_byte_position_lw = f * 4000;
+    h.stream_id = 5;
+    h.advertised_size = h.payload_size;
+    headers.push_back(h);
+    const std::vector<uint8_t> hb = encode_pave_header(h).value();
+    stream.insert(stream.end(), hb.begin(), hb.end());
+    stream.insert(stream.end(), h.payload_size, static_cast<uint8_t>(f));
+  }
+  const fs::path pave = dir / "pave.bin";
+  std::ofstream(pave, std::ios::binary).write(reinterpret_cast<const char*>(stream.data()), static_cast<std::streamsize>(stream.size()));
+  const std::string text = run("node pave.cjs '" + pave.string() + "' 777");
+  fs::remove_all(dir);
+  ASSERT_FALSE(text.empty());
+  std::istringstream lines(text);
+  std::size_t k = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const json t = json::parse(line);
+    if (t.contains("end")) continue;
+    ASSERT_LT(k, headers.size());
+    EXPECT_EQ(t["frame_number"].get<uint32_t>(), headers[k].frame_number);
+    EXPECT_EQ(t["header_size"].get<uint32_t>(), headers[k].header_size);
+    EXPECT_EQ(t["payload_length"].get<uint32_t>(), headers[k].payload_size);
+    EXPECT_EQ(t["timestamp"].get<uint32_t>(), headers[k].timestamp_ms);
+    EXPECT_EQ(t["frame_type"].get<uint32_t>(), headers[k].frame_type);
+    EXPECT_EQ(t["stream_id"].get<uint32_t>(), headers[k].stream_id);
+    EXPECT_EQ(t["encoded_stream_height"].get<uint32_t>(), headers[k].encoded_height_px);
+    ++k;
+  }
+  EXPECT_EQ(k, headers.size());
+  std::cout << packets << " of our navdata packets and " << k << " of our PaVE frames read by ar-drone\n";
+}
+
 // ar-drone's pcmd() takes {left, right, front, back, up, down, clockwise, counterClockwise}; ours takes
 // the signed fractions. The same command both ways.
 Pcmd pcmd_from(const json& options) {
