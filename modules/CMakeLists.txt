@@ -6,6 +6,7 @@
 #   onboard, mavlink <- autopilot (PX4/ArduPilot as a VehicleLink)
 #   core <- ardrone (the AR.Drone 2.0 protocol: AT commands, navdata, PaVE)
 #   ardrone, onboard <- ardrone_link (ardrone/link: the AR.Drone as a VehicleLink over UDP)
+#   ardrone <- ardrone_video (ardrone/video: H.264 decoding of the PaVE frames with libavcodec)
 #   onboard, sim <- closed_loop (the simulator adapters) <- apps
 add_subdirectory(core)
 add_subdirectory(io)

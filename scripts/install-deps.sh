@@ -11,6 +11,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib                    # success/precision plots; python3 also runs the MAVLink generator
   libsodium-dev                                 # MAVLink 2 message signing (SHA-256)
+  libavcodec-dev libavutil-dev libswscale-dev   # AR.Drone 2.0 video: H.264 decoding of the PaVE frames
   clang-14 libclang-rt-14-dev                   # libFuzzer targets (scripts/fuzz.sh)
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # simulator: headless OpenGL on EGL (Mesa llvmpipe)
 )

@@ -10,3 +10,4 @@ skytrack_add_test(NAME ardrone_test
   SOURCES test/at_test.cpp test/navdata_test.cpp test/pave_test.cpp test/peer_test.cpp
   DEPS skytrack::ardrone nlohmann_json::nlohmann_json)
 add_subdirectory(link)
+add_subdirectory(video)
