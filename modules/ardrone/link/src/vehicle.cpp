@@ -160,6 +160,11 @@ Status ArdroneVehicle::send_due(Timestamp now) {
   const double dt_s = sent_once_ ? std::min(to_seconds(now - last_send_), 0.5) : params_.resend_period_s;
   std::vector<AtCommand> cmds;
   if (state_ && has(*state_, DroneStateBit::kComWatchdogProblem)) cmds.emplace_back(Comwdg{});
+  // The navdata handshake (Developer Guide ch. 7): in bootstrap mode the drone waits for the
+  // navdata_demo setting; once it raises the command ACK bit, AT*CTRL=5,0 resets it.
+  if (state_ && has(*state_, DroneStateBit::kNavdataBootstrap))
+    cmds.emplace_back(Config{"general:navdata_demo", params_.navdata_demo ? "TRUE" : "FALSE"});
+  if (state_ && has(*state_, DroneStateBit::kCommandAck)) cmds.emplace_back(Ctrl{5, 0});
   if (emergency_toggle_) {
     cmds.emplace_back(Ref{false, true});
     emergency_toggle_ = false;

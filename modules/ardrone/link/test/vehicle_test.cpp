@@ -210,6 +210,26 @@ TEST_F(ArdroneVehicleTest, EmergencyLowBatteryComWatchdogAndLinkLoss) {
   EXPECT_EQ(vehicle->navdata_stats().truncated, 1u);
 }
 
+TEST_F(ArdroneVehicleTest, NavdataHandshake) {
+  // Bootstrap: the drone waits for the navdata mode; the link repeats it.
+  drone.send_navdata(bits({DroneStateBit::kNavdataBootstrap}), ControlState::kLanded);
+  step(milliseconds(1000));
+  auto configs = only<Config>(drone.commands());
+  ASSERT_FALSE(configs.empty());
+  EXPECT_EQ(configs.back().key, "general:navdata_demo");
+  // The drone acknowledges: AT*CTRL=5,0 resets the ACK bit; no more CONFIG.
+  drone.send_navdata(bits({DroneStateBit::kCommandAck, DroneStateBit::kNavdataDemo}), ControlState::kLanded);
+  step(milliseconds(1000));
+  const auto cmds = drone.commands();
+  const auto ctrls = only<Ctrl>(cmds);
+  ASSERT_FALSE(ctrls.empty());
+  EXPECT_EQ(ctrls.back().mode, 5);
+  EXPECT_TRUE(only<Config>(cmds).empty());
+  drone.send_navdata(bits({DroneStateBit::kNavdataDemo}), ControlState::kLanded);
+  step(milliseconds(1000));
+  EXPECT_TRUE(only<Ctrl>(drone.commands()).empty());
+}
+
 TEST(ArdroneVehicleParams, BadAddressIsRejectedByName) {
   FakeClock clock;
   ArdroneVehicleParams p;

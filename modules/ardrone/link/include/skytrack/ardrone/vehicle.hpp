@@ -3,7 +3,9 @@
 // from UDP 5554; the video stream is not read here).
 //
 //   - Start: the navdata wake-up datagram from our navdata socket (the drone answers to its sender),
-//     AT*CONFIG general:navdata_demo (demo: 15 Hz navdata_demo only; full: 200 Hz, every option).
+//     AT*CONFIG general:navdata_demo (demo: 15 Hz navdata_demo only; full: 200 Hz, every option),
+//     repeated while the drone's navdata says bootstrap; AT*CTRL=5,0 while it shows the command ACK
+//     bit (the Developer Guide's navdata handshake).
 //   - Telemetry from navdata_demo: attitude (theta/phi/psi millidegrees -> pitch/roll/yaw rad), the
 //     ultrasound altitude (a rangefinder sample), the body-frame velocity as a heading-frame velocity
 //     (the same within the small tilts the drone flies at), and the link health (connected: navdata
