@@ -5,6 +5,7 @@ skytrack_add_module(NAME ardrone_link
   PUBLIC_DEPS skytrack::ardrone skytrack::onboard skytrack::core
 )
 
+find_package(nlohmann_json REQUIRED)
 skytrack_add_test(NAME ardrone_link_test
-  SOURCES test/vehicle_test.cpp
-  DEPS skytrack::ardrone_link)
+  SOURCES test/vehicle_test.cpp test/client_peer_test.cpp
+  DEPS skytrack::ardrone_link nlohmann_json::nlohmann_json)
