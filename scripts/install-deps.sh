@@ -13,7 +13,7 @@ PACKAGES=(
   libsodium-dev                                 # MAVLink 2 message signing (SHA-256)
   clang-14 libclang-rt-14-dev                   # libFuzzer targets (scripts/fuzz.sh)
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # simulator: headless OpenGL on EGL (Mesa llvmpipe)
-  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev  # video: the H.264 RTP sender (libx264 through libavcodec, RTP muxer)
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev  # video: the H.264 RTP sender (libx264 through libavcodec, RTP muxer; swscale is not used yet)
   # video: the H.264 RTP receiver, decoded by OpenCV's GStreamer backend (udpsrc ! rtph264depay ! avdec_h264 ! appsink):
   # udpsrc, rtph264depay from -good, avdec_h264 from -libav, videoconvert and appsink from -base; -bad
   # (h264parse) and -tools (gst-launch-1.0, gst-inspect-1.0) to look at a stream by hand

@@ -2,11 +2,11 @@
 # libavformat; the receiver decodes with OpenCV's GStreamer backend on a reader thread. Depends on io
 # (the receiver is an io::FrameSource); io does not know about it (video::open_source defers to io).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil)
 find_package(Threads REQUIRED)
 
 skytrack_add_module(NAME video
-  SOURCES src/url.cpp src/rtp_sender.cpp src/rtp_receiver.cpp src/gstreamer_check.cpp src/frame_code.cpp
+  SOURCES src/url.cpp src/rtp_sender.cpp src/rtp_receiver.cpp src/gstreamer_check.cpp src/glib_log_filter.cpp src/frame_code.cpp
           src/open_source.cpp
   PUBLIC_DEPS skytrack::io skytrack::core opencv_core
   PRIVATE_DEPS PkgConfig::LIBAV opencv_imgproc opencv_videoio Threads::Threads ${CMAKE_DL_LIBS}

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "glib_log_filter.hpp"
 #include "skytrack/core/params.hpp"
 #include "skytrack/video/gstreamer_check.hpp"
 #include "skytrack/video/rtp_sender.hpp"
@@ -108,6 +109,7 @@ Result<std::unique_ptr<RtpH264Receiver>> RtpH264Receiver::open(const RtpReceiver
   bool opened = false;
   std::string why;
   try {
+    const detail::ScopedCapsCriticalFilter quiet;  // OpenCV 4.6 reads caps that no frame has set yet
     opened = shared->capture->open(*pipeline, cv::CAP_GSTREAMER);
   } catch (const cv::Exception& e) {
     why = std::string(": ") + e.what();

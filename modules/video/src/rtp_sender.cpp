@@ -5,8 +5,9 @@ extern "C" {
 #include <libavformat/avformat.h>
 #include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
+
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -35,13 +36,31 @@ struct RtpH264Sender::Impl {
   AVCodecContext* enc = nullptr;
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
-  SwsContext* sws_bgr = nullptr;
-  SwsContext* sws_grey = nullptr;
   bool header_written = false;
   bool have_t0 = false;
   Timestamp t0;
   int64_t last_pts = -1;
   RtpSenderStats stats;
+
+  // Makes frame->buf[0] one contiguous I420 buffer that only we hold (Y, then U, then V, each row exactly
+  // its width), so that cv::cvtColor's COLOR_BGR2YUV_I420 output is the frame itself. The encoder
+  // normally lets go of it once its packet is out; if it has not, a new buffer is taken.
+  bool writable_frame() {
+    if (frame->buf[0] != nullptr && av_buffer_is_writable(frame->buf[0]) != 0) return true;
+    av_buffer_unref(&frame->buf[0]);
+    const size_t w = static_cast<size_t>(params.width_px);
+    const size_t h = static_cast<size_t>(params.height_px);
+    frame->buf[0] = av_buffer_alloc(w * h * 3 / 2);
+    if (frame->buf[0] == nullptr) return false;
+    uint8_t* base = frame->buf[0]->data;
+    frame->data[0] = base;
+    frame->data[1] = base + w * h;
+    frame->data[2] = base + w * h * 5 / 4;
+    frame->linesize[0] = static_cast<int>(w);
+    frame->linesize[1] = static_cast<int>(w / 2);
+    frame->linesize[2] = static_cast<int>(w / 2);
+    return true;
+  }
 
   ~Impl() {
     if (header_written) {
@@ -60,8 +79,6 @@ struct RtpH264Sender::Impl {
       if (mux->pb != nullptr) avio_closep(&mux->pb);
       avformat_free_context(mux);
     }
-    sws_freeContext(sws_bgr);
-    sws_freeContext(sws_grey);
     av_packet_free(&packet);
     av_frame_free(&frame);
     avcodec_free_context(&enc);
@@ -162,8 +179,7 @@ Result<std::unique_ptr<RtpH264Sender>> RtpH264Sender::open(const RtpSenderParams
   impl->frame->format = AV_PIX_FMT_YUV420P;
   impl->frame->width = params.width_px;
   impl->frame->height = params.height_px;
-  r = av_frame_get_buffer(impl->frame, 0);
-  if (r < 0) return make_error(ErrorCode::kInternal, "frame buffer: " + av_error_text(r));
+  if (!impl->writable_frame()) return make_error(ErrorCode::kInternal, "out of memory for the frame buffer");
 
   auto sender = std::unique_ptr<RtpH264Sender>(new RtpH264Sender(std::move(impl)));
   if (!params.sdp_path.empty()) {
@@ -198,18 +214,20 @@ Status RtpH264Sender::send(const cv::Mat& image, Timestamp t) {
   }
 
   const Stopwatch encode;
-  int r = av_frame_make_writable(s.frame);
-  if (r < 0) return make_error(ErrorCode::kInternal, "frame buffer: " + av_error_text(r));
-  const bool grey = image.channels() == 1;
-  SwsContext*& sws = grey ? s.sws_grey : s.sws_bgr;
-  sws = sws_getCachedContext(sws, w, h, grey ? AV_PIX_FMT_GRAY8 : AV_PIX_FMT_BGR24, w, h, AV_PIX_FMT_YUV420P, SWS_BILINEAR,
-                             nullptr, nullptr, nullptr);
-  if (sws == nullptr) return make_error(ErrorCode::kInternal, "swscale: no BGR/grey -> YUV 4:2:0 conversion");
-  const uint8_t* src[1] = {image.data};
-  const int src_stride[1] = {static_cast<int>(image.step[0])};
-  sws_scale(sws, src, src_stride, 0, h, s.frame->data, s.frame->linesize);
+  if (!s.writable_frame()) return make_error(ErrorCode::kInternal, "out of memory for the frame buffer");
+  // BGR -> YUV 4:2:0 (BT.601, limited range: what x264 signals by default and decoders assume) with
+  // OpenCV's cvtColor, written straight into the frame's one contiguous buffer; 2x faster than swscale's
+  // BGR24 -> YUV420P at 1280x720 (1.0 vs 2.3 ms, this machine, loaded).
+  cv::Mat planes(h * 3 / 2, w, CV_8UC1, s.frame->data[0]);
+  if (image.channels() == 3) {
+    cv::cvtColor(image, planes, cv::COLOR_BGR2YUV_I420);
+  } else {
+    image.copyTo(planes.rowRange(0, h));
+    planes.rowRange(h, h * 3 / 2).setTo(cv::Scalar::all(128));
+  }
+  SKYTRACK_CHECK(planes.data == s.frame->data[0], "cv::cvtColor reallocated the frame buffer it was given");
   s.frame->pts = pts;
-  r = avcodec_send_frame(s.enc, s.frame);
+  int r = avcodec_send_frame(s.enc, s.frame);
   if (r < 0) return make_error(ErrorCode::kIoError, "libx264: encoding failed: " + av_error_text(r));
   s.last_pts = pts;
 
