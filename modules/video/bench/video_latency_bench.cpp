@@ -143,9 +143,12 @@ SizeResult run_size(int width, int height, int frames, double fps) {
   const int skip = std::min(sp.gop_frames, frames / 4);
   std::vector<double> latency_ms;
   std::vector<double> after_send_ms;
+  std::vector<double> keyframe_ms;  // frames n with n % gop_frames == 0 (keyframes with SPS/PPS)
+  std::vector<double> other_ms;
   for (const auto& [code, t] : arrival_ns) {
     if (static_cast<int>(code) < skip) continue;
     latency_ms.push_back(static_cast<double>(t - send_start_ns[code]) * 1e-6);
+    (static_cast<int>(code) % sp.gop_frames == 0 ? keyframe_ms : other_ms).push_back(latency_ms.back());
     after_send_ms.push_back(static_cast<double>(t - send_end_ns[code]) * 1e-6);
   }
   const RtpSenderStats& ss = (*tx)->stats();
@@ -164,6 +167,9 @@ SizeResult run_size(int width, int height, int frames, double fps) {
       {"latency_ms_p99", percentile(latency_ms, 0.99)},
       {"latency_ms_max", latency_ms.empty() ? 0.0 : *std::max_element(latency_ms.begin(), latency_ms.end())},
       {"after_send_ms_median", percentile(after_send_ms, 0.5)},
+      {"keyframes_matched", keyframe_ms.size()},
+      {"keyframe_latency_ms_median", percentile(keyframe_ms, 0.5)},
+      {"other_frames_latency_ms_p99", percentile(other_ms, 0.99)},
       {"encode_ms_mean", encode_ms},
       {"encode_ms_max", to_seconds(ss.encode_wall_max) * 1e3},
       {"send_call_ms_mean", send_ms},
@@ -171,11 +177,13 @@ SizeResult run_size(int width, int height, int frames, double fps) {
   };
   out.ok = !latency_ms.empty();
   std::printf("%s: %zu frames matched of %lld sent; latency median %.2f ms, p99 %.2f ms, max %.2f ms; encode %.2f ms/frame "
-              "(max %.2f); send() %.2f ms; after send() returned: median %.2f ms; %.0f kbit/s\n",
+              "(max %.2f); send() %.2f ms; after send() returned: median %.2f ms; %.0f kbit/s; keyframes: median %.2f ms, "
+              "other frames: p99 %.2f ms\n",
               out.json["size"].get<std::string>().c_str(), latency_ms.size(), static_cast<long long>(ss.frames_sent),
               out.json["latency_ms_median"].get<double>(), out.json["latency_ms_p99"].get<double>(),
               out.json["latency_ms_max"].get<double>(), encode_ms, to_seconds(ss.encode_wall_max) * 1e3, send_ms,
-              out.json["after_send_ms_median"].get<double>(), out.json["bitrate_kbit_s"].get<double>());
+              out.json["after_send_ms_median"].get<double>(), out.json["bitrate_kbit_s"].get<double>(),
+              percentile(keyframe_ms, 0.5), percentile(other_ms, 0.99));
   std::fflush(stdout);
   return out;
 }
