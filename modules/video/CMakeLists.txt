@@ -14,7 +14,7 @@ skytrack_add_module(NAME video
 
 skytrack_add_test(NAME video_test
   SOURCES test/url_test.cpp test/frame_code_test.cpp test/rtp_test.cpp
-  DEPS skytrack::video opencv_imgproc)
+  DEPS skytrack::video opencv_imgproc opencv_videoio)
 
 # Latency of the video link on loopback (sender call -> decoded frame on the reader thread), not a
 # Google Benchmark: it reports the distribution (median, p99) of matched frames as JSON.

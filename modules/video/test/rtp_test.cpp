@@ -7,7 +7,10 @@
 #include <unistd.h>
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -80,10 +83,12 @@ struct Received {
   std::vector<Error> errors;
 };
 
-// Collects frames with next() until `want` frames came or next() failed `max_errors` times.
-Received collect(RtpH264Receiver& rx, size_t want, int max_errors = 1) {
+// Collects frames with next() until `want` frames came, the frame numbered `last` came, or next()
+// failed `max_errors` times.
+Received collect(RtpH264Receiver& rx, size_t want, int max_errors = 1, std::optional<uint32_t> last = std::nullopt) {
   Received r;
-  while (r.frames.size() < want && static_cast<int>(r.errors.size()) < max_errors) {
+  while (r.frames.size() < want && static_cast<int>(r.errors.size()) < max_errors &&
+         (!last || r.frames.empty() || read_frame_code(r.frames.back().image) != last)) {
     auto f = rx.next();
     if (!f.ok()) {
       r.errors.push_back(f.error());
@@ -120,7 +125,7 @@ TEST(RtpH264, SixtyFramesArriveInOrderWithTheirContent) {
   constexpr uint32_t kFrames = 60;
   std::vector<cv::Mat> sent;
   Received got;
-  std::thread receiver([&] { got = collect(**rx, kFrames); });
+  std::thread receiver([&] { got = collect(**rx, kFrames, 1, kFrames - 1); });
   send_frames(**tx, 0, kFrames, 30.0, &sent);
   receiver.join();
 
@@ -371,6 +376,67 @@ TEST(RtpH264, OpenSourceServesUdpAndDefersTheRestToIo) {
   auto file = open_source("/nonexistent/video.mp4");
   ASSERT_FALSE(file.ok());
   EXPECT_EQ(file.error().code, ErrorCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace skytrack::video
+
+namespace skytrack::video {
+namespace {
+
+// An independent receiver: OpenCV's FFmpeg backend reads the stream from our SDP file alone (what
+// QGroundControl-style FFmpeg receivers do), so the SDP is complete and the stream is standard RTP/H.264.
+TEST(RtpH264, FfmpegBackendDecodesTheStreamFromTheSdp) {
+  if (!cv::videoio_registry::hasBackend(cv::CAP_FFMPEG)) GTEST_SKIP() << "this OpenCV has no FFmpeg backend";
+  const uint16_t port = free_udp_port();
+  const auto sdp_path = std::filesystem::temp_directory_path() / ("skytrack_video_ffmpeg_" + std::to_string(port) + ".sdp");
+  RtpSenderParams sp = sender_params(port, 320, 240);
+  sp.sdp_path = sdp_path.string();
+  sp.gop_frames = 10;
+  auto tx = RtpH264Sender::open(sp);
+  ASSERT_TRUE(tx.ok()) << tx.error().describe();
+  setenv("OPENCV_FFMPEG_CAPTURE_OPTIONS", "protocol_whitelist;file,udp,rtp|fflags;nobuffer|flags;low_delay", 1);
+  std::atomic<bool> done{false};
+  std::vector<uint32_t> codes;
+  std::thread receiver([&] {
+    cv::VideoCapture cap;
+    cap.open(sdp_path.string(), cv::CAP_FFMPEG,
+             {cv::CAP_PROP_OPEN_TIMEOUT_MSEC, 5000, cv::CAP_PROP_READ_TIMEOUT_MSEC, 2000});
+    cv::Mat img;
+    while (cap.isOpened() && codes.size() < 5 && cap.read(img)) {
+      if (auto c = read_frame_code(img)) codes.push_back(*c);
+    }
+    done = true;
+  });
+  SteadyClock clock;
+  for (uint32_t n = 0; n < 300 && !done; ++n) {  // at most 10 s; the receiver ends it
+    ASSERT_TRUE((*tx)->send(scene(320, 240, n), clock.now()).ok());
+    std::this_thread::sleep_for(std::chrono::milliseconds(33));
+  }
+  receiver.join();
+  std::filesystem::remove(sdp_path);
+  ASSERT_EQ(codes.size(), 5u) << "FFmpeg decoded fewer than 5 numbered frames from the SDP";
+  for (size_t i = 1; i < codes.size(); ++i) EXPECT_GT(codes[i], codes[i - 1]);
+}
+
+}  // namespace
+}  // namespace skytrack::video
+
+namespace skytrack::video {
+namespace {
+
+TEST(RtpH264, ThePipelineIsPlatformMdsWithTheListenAddressAndPayloadType) {
+  RtpReceiverParams p;
+  p.url = "udp://127.0.0.1:5602";
+  p.payload_type = 97;
+  auto pipeline = RtpH264Receiver::pipeline_for(p);
+  ASSERT_TRUE(pipeline.ok());
+  EXPECT_EQ(pipeline->rfind("udpsrc port=5602 address=127.0.0.1 reuse=false", 0), 0u) << *pipeline;
+  EXPECT_NE(pipeline->find("encoding-name=H264,payload=97 ! rtph264depay ! avdec_h264 max-threads=1 ! videoconvert"),
+            std::string::npos) << *pipeline;
+  EXPECT_NE(pipeline->find("appsink sync=false async=false max-buffers=1 drop=true"), std::string::npos);
+  p.url = "udp://:5600";
+  EXPECT_EQ(RtpH264Receiver::pipeline_for(p)->find("address="), std::string::npos);
 }
 
 }  // namespace
