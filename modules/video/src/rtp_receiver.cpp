@@ -115,10 +115,11 @@ Result<std::unique_ptr<RtpH264Receiver>> RtpH264Receiver::open(const RtpReceiver
     why = std::string(": ") + e.what();
   }
   if (!opened) {
-    return make_error(ErrorCode::kIoError, params.url + ": the GStreamer receive pipeline did not start (is UDP port " +
-                                               std::to_string(url.port) + " in use, or " +
-                                               (url.host.empty() ? std::string("the port not ours to bind") : "'" + url.host + "' not a local or multicast address") +
-                                               "?)" + why + "; pipeline: " + *pipeline);
+    return make_error(ErrorCode::kIoError, params.url + ": the GStreamer receive pipeline did not start: UDP port " +
+                                               std::to_string(url.port) + " in use by another program, a port below 1024 without "
+                                               "the privilege" +
+                                               (url.host.empty() ? std::string() : ", or '" + url.host + "' not a local or multicast address") +
+                                               why + " (pipeline: " + *pipeline + ")");
   }
   shared->quiet_since = shared->clock.now();
   const bool wildcard = url.host.empty() || url.host == "0.0.0.0";
