@@ -207,9 +207,12 @@ Result<std::optional<io::Frame>> RtpH264Receiver::next() {
   }
 }
 
-std::optional<io::Frame> RtpH264Receiver::take_latest() {
+std::optional<io::Frame> RtpH264Receiver::take_latest(Duration max_wait) {
   Shared& s = *shared_;
-  std::lock_guard lock(s.mutex);
+  std::unique_lock lock(s.mutex);
+  if (!s.latest && max_wait > Duration::zero()) {
+    s.changed.wait_for(lock, max_wait, [&] { return s.latest.has_value() || s.ended || s.stop; });
+  }
   if (!s.latest) return std::nullopt;
   std::optional<io::Frame> f = std::move(s.latest);
   s.latest.reset();

@@ -186,7 +186,7 @@ TEST(RtpH264, LateReceiverStartsAtTheNextKeyframe) {
   EXPECT_LE(*first, sent_before_open + 15 + 15) << "more than a GOP after the receiver was ready";
 }
 
-TEST(RtpH264, StallIsAnErrorThatNamesTheUrlAndTheSourceStaysUsable) {
+TEST(RtpH264, StallIsAnErrorThatNamesTheUrlAndANewSenderOfAnotherSizeIsReceived) {
   SKIP_WITHOUT_GSTREAMER();
   const uint16_t port = free_udp_port();
   RtpReceiverParams rp = receiver_params(port);
@@ -204,13 +204,21 @@ TEST(RtpH264, StallIsAnErrorThatNamesTheUrlAndTheSourceStaysUsable) {
   EXPECT_EQ(got.errors[0].code, ErrorCode::kIoError);
   EXPECT_NE(got.errors[0].message.find("no video on " + rp.url + " for 0.4 s"), std::string::npos) << got.errors[0].message;
   EXPECT_FALSE((*rx)->health().ok());
-  // A new sender on the same port: the source delivers again.
-  auto tx2 = RtpH264Sender::open(sender_params(port, 320, 240));
+  // A new sender on the same port, at another size (a restarted camera): the source delivers again, at
+  // the new size.
+  auto tx2 = RtpH264Sender::open(sender_params(port, 640, 360));
   ASSERT_TRUE(tx2.ok());
   std::thread sender([&] { send_frames(**tx2, 100, 130, 30.0); });
   Received again = collect(**rx, 5, 3);
   sender.join();
-  EXPECT_EQ(again.frames.size(), 5u);
+  ASSERT_EQ(again.frames.size(), 5u);
+  for (const io::Frame& f : again.frames) {
+    EXPECT_EQ(f.image.size(), cv::Size(640, 360));
+    const auto code = read_frame_code(f.image);
+    ASSERT_TRUE(code.has_value());
+    EXPECT_GE(*code, 100u);
+  }
+  EXPECT_GT(again.frames.front().index, got.frames.back().index);
   EXPECT_TRUE((*rx)->health().ok());
 }
 
@@ -272,6 +280,13 @@ TEST(RtpH264, TakeLatestKeepsOnlyTheNewestFrameAndCountsTheRest) {
   EXPECT_EQ(latest->index, s.frames_received - 1) << "the index counts the dropped frames";
   EXPECT_EQ(read_frame_code(latest->image), std::optional<uint32_t>(19));
   EXPECT_EQ((*rx)->take_latest(), std::nullopt);
+  // Waiting for the next one: nothing comes within 0.1 s; a frame sent meanwhile is returned.
+  EXPECT_EQ((*rx)->take_latest(std::chrono::milliseconds(100)), std::nullopt);
+  std::thread sender([&] { send_frames(**tx, 20, 21, 30.0); });
+  const std::optional<io::Frame> waited = (*rx)->take_latest(std::chrono::seconds(3));
+  sender.join();
+  ASSERT_TRUE(waited.has_value());
+  EXPECT_EQ(read_frame_code(waited->image), std::optional<uint32_t>(20));
 }
 
 TEST(RtpH264, GreyFramesAndTheSdp) {

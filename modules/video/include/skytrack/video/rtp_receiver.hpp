@@ -78,8 +78,10 @@ class RtpH264Receiver final : public io::FrameSource {
   // itself returns an Error saying so.
   Result<std::optional<io::Frame>> next() override;
 
-  // The latest frame not yet handed out, without waiting; nullopt when there is none.
-  std::optional<io::Frame> take_latest();
+  // The latest frame not yet handed out; nullopt when there is none. Waits up to max_wait for one to
+  // arrive (zero, the default: never waits), so a live loop can sleep on the video rather than poll it.
+  // Never an Error: health() says whether the stream has stalled.
+  std::optional<io::Frame> take_latest(Duration max_wait = Duration::zero());
 
   // Ok, or the Error next() would give now for a stall (no frame for the time-out) or a stopped pipeline.
   [[nodiscard]] Status health() const;
