@@ -125,6 +125,7 @@ TEST(RtpH264, SixtyFramesArriveInOrderWithTheirContent) {
   constexpr uint32_t kFrames = 60;
   std::vector<cv::Mat> sent;
   Received got;
+  const Timestamp before_sending = SteadyClock().now();
   std::thread receiver([&] { got = collect(**rx, kFrames, 1, kFrames - 1); });
   send_frames(**tx, 0, kFrames, 30.0, &sent);
   receiver.join();
@@ -150,7 +151,8 @@ TEST(RtpH264, SixtyFramesArriveInOrderWithTheirContent) {
     }
     previous_code = code;
   }
-  // Arrival stamps are on the steady clock: not in the future, and within the run.
+  // Arrival stamps are on SteadyClock (RealTimeline's clock): within the run, none before the sending.
+  EXPECT_GE(got.frames.front().t, before_sending);
   EXPECT_LE(got.frames.back().t, SteadyClock().now());
   const RtpReceiverStats rs = (*rx)->stats();
   EXPECT_EQ(rs.frames_delivered, static_cast<int64_t>(got.frames.size()));
