@@ -180,12 +180,16 @@ TEST(RtpH264, LateReceiverStartsAtTheNextKeyframe) {
   send_frames(**tx, 20, 20 + 45, 30.0);  // 1.5 s: three keyframes
   receiver.join();
   ASSERT_FALSE(got.frames.empty()) << (got.errors.empty() ? "" : got.errors[0].describe());
-  const auto first = read_frame_code(got.frames.front().image);
-  ASSERT_TRUE(first.has_value());
+  const auto code = read_frame_code(got.frames.front().image);
+  ASSERT_TRUE(code.has_value());
+  // The first frame the reader decoded: the collector may have come late for it (a loaded machine), but
+  // the index counts the frames it missed, and on loopback none is lost between.
+  ASSERT_GE(static_cast<int64_t>(*code), got.frames.front().index);
+  const auto first = static_cast<uint32_t>(*code - got.frames.front().index);
   // The decoder starts at a keyframe (SPS and PPS come only with them), the first one after it joined.
-  EXPECT_EQ(*first % 15, 0u) << "first decoded frame " << *first;
-  EXPECT_GE(*first, sent_before_open);
-  EXPECT_LE(*first, sent_before_open + 15 + 15) << "more than a GOP after the receiver was ready";
+  EXPECT_EQ(first % 15, 0u) << "first decoded frame " << first << " (first collected " << *code << ")";
+  EXPECT_GE(first, sent_before_open);
+  EXPECT_LE(first, sent_before_open + 15 + 15) << "more than a GOP after the receiver was ready";
 }
 
 TEST(RtpH264, StallIsAnErrorThatNamesTheUrlAndANewSenderOfAnotherSizeIsReceived) {
@@ -313,9 +317,13 @@ TEST(RtpH264, GreyFramesAndTheSdp) {
   std::filesystem::remove(sdp_path);
 
   Received got;
-  std::thread receiver([&] { got = collect(**rx, 3); });
+  std::atomic<bool> done{false};
+  std::thread receiver([&] {
+    got = collect(**rx, 3);
+    done = true;
+  });
   SteadyClock clock;
-  for (uint32_t n = 0; n < 10; ++n) {
+  for (uint32_t n = 0; n < 90 && !done; ++n) {  // at most 3 s; the receiver ends it
     cv::Mat grey;
     cv::cvtColor(scene(320, 240, n), grey, cv::COLOR_BGR2GRAY);
     ASSERT_TRUE((*tx)->send(grey, clock.now()).ok());
