@@ -7,7 +7,9 @@
 // (async=false: open() returns at once when no sender runs yet; with a live source the sink would
 // otherwise hold the state change to PLAYING, and OpenCV's open() with it, until the first frame)
 // on a reader thread of its own, which keeps only the latest decoded frame: a frame nobody took before
-// the next one arrived is dropped and counted. Each frame is stamped with its arrival time (when the
+// the next one arrived is dropped and counted (Frame::index counts it). A reader starved of CPU can
+// also miss frames inside GStreamer (the appsink keeps one, for fresh arrival stamps); those no index
+// counts. Each frame is stamped with its arrival time (when the
 // decoded image reached the reader) on skytrack's SteadyClock, the clock of onboard::RealTimeline.
 //
 // Threads: the reader thread (started by open(), joined by close() or the destructor) and the caller's.
