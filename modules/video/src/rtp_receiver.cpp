@@ -146,7 +146,7 @@ void RtpH264Receiver::close() {
   std::unique_lock lock(s.mutex);
   while (!s.ended && s.clock.now() < deadline) {
     lock.unlock();
-    if (!waker) {
+    if (!waker && params_.wake_on_close) {
       RtpSenderParams wp;
       wp.url = "udp://" + wake_host_ + ":" + std::to_string(port_);
       wp.width_px = 64;

@@ -256,6 +256,34 @@ TEST(RtpH264, NoSenderTimesOutAndClosesWithoutHanging) {
   EXPECT_TRUE(again.ok()) << again.error().describe();
 }
 
+// The path close() takes when it cannot wake the reader: the reader is left with what it owns, and
+// when its read() returns at last (a sender comes), it ends and releases the pipeline and the port.
+TEST(RtpH264, AnAbandonedReaderFinishesSafelyWhenItsReadReturns) {
+  SKIP_WITHOUT_GSTREAMER();
+  const uint16_t port = free_udp_port();
+  RtpReceiverParams rp = receiver_params(port);
+  rp.wake_on_close = false;
+  rp.close_timeout_s = 0.1;
+  auto rx = RtpH264Receiver::open(rp);
+  ASSERT_TRUE(rx.ok()) << rx.error().describe();
+  (*rx)->close();
+  const RtpReceiverStats s = (*rx)->stats();
+  EXPECT_TRUE(s.reader_abandoned);
+  EXPECT_FALSE(s.reader_ended);
+  rx->reset();  // the receiver is gone; its reader still waits inside GStreamer
+  auto tx = RtpH264Sender::open(sender_params(port, 320, 240));
+  ASSERT_TRUE(tx.ok());
+  SteadyClock clock;
+  bool port_free = false;
+  for (uint32_t n = 0; n < 60 && !port_free; ++n) {  // at most ~3 s
+    ASSERT_TRUE((*tx)->send(scene(320, 240, n), clock.now()).ok());
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    RtpReceiverParams probe = receiver_params(port);
+    port_free = RtpH264Receiver::open(probe).ok();  // binds only once the old pipeline is released
+  }
+  EXPECT_TRUE(port_free) << "the abandoned reader did not release the port after frames came";
+}
+
 TEST(RtpH264, DestructorWithoutSenderJoinsTheReader) {
   SKIP_WITHOUT_GSTREAMER();
   const uint16_t port = free_udp_port();

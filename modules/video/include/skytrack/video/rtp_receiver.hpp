@@ -37,6 +37,7 @@ struct RtpReceiverParams {
   double first_frame_timeout_s = 10.0; // next() fails when no frame came this long after open(); s (a sender may start later)
   double stall_timeout_s = 3.0;        // next() fails when no frame came this long after the last one; s
   double close_timeout_s = 2.0;        // how long close() waits for the reader thread to return; s
+  bool wake_on_close = true;           // close() sends the reader wake-up keyframes; false only to test the abandonment path
   int decoder_threads = 1;             // avdec_h264 threads; 1: no frame-threading delay, the cores belong to the tracker
   int socket_buffer_bytes = 1 << 20;   // UDP receive buffer (udpsrc buffer-size): a 720p keyframe is ~100-200 kB; bytes
   double fps = 0.0;                    // the stream's nominal rate, reported by fps(); 0: unknown; Hz
@@ -48,6 +49,7 @@ struct RtpReceiverParams {
     v.field("first_frame_timeout_s", first_frame_timeout_s, 0.01, 3600.0);
     v.field("stall_timeout_s", stall_timeout_s, 0.01, 3600.0);
     v.field("close_timeout_s", close_timeout_s, 0.1, 60.0);
+    v.field("wake_on_close", wake_on_close);
     v.field("decoder_threads", decoder_threads, 0, 16);
     v.field("socket_buffer_bytes", socket_buffer_bytes, 0, 1 << 28);
     v.field("fps", fps, 0.0, 1000.0);
