@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "glib_log_filter.hpp"
 #include "skytrack/core/params.hpp"
 #include "skytrack/video/gstreamer_check.hpp"
 #include "skytrack/video/rtp_sender.hpp"
@@ -108,15 +109,17 @@ Result<std::unique_ptr<RtpH264Receiver>> RtpH264Receiver::open(const RtpReceiver
   bool opened = false;
   std::string why;
   try {
+    const detail::ScopedCapsCriticalFilter quiet;  // OpenCV 4.6 reads caps that no frame has set yet
     opened = shared->capture->open(*pipeline, cv::CAP_GSTREAMER);
   } catch (const cv::Exception& e) {
     why = std::string(": ") + e.what();
   }
   if (!opened) {
-    return make_error(ErrorCode::kIoError, params.url + ": the GStreamer receive pipeline did not start (is UDP port " +
-                                               std::to_string(url.port) + " in use, or " +
-                                               (url.host.empty() ? std::string("the port not ours to bind") : "'" + url.host + "' not a local or multicast address") +
-                                               "?)" + why + "; pipeline: " + *pipeline);
+    return make_error(ErrorCode::kIoError, params.url + ": the GStreamer receive pipeline did not start: UDP port " +
+                                               std::to_string(url.port) + " in use by another program, a port below 1024 without "
+                                               "the privilege" +
+                                               (url.host.empty() ? std::string() : ", or '" + url.host + "' not a local or multicast address") +
+                                               why + " (pipeline: " + *pipeline + ")");
   }
   shared->quiet_since = shared->clock.now();
   const bool wildcard = url.host.empty() || url.host == "0.0.0.0";
@@ -143,7 +146,7 @@ void RtpH264Receiver::close() {
   std::unique_lock lock(s.mutex);
   while (!s.ended && s.clock.now() < deadline) {
     lock.unlock();
-    if (!waker) {
+    if (!waker && params_.wake_on_close) {
       RtpSenderParams wp;
       wp.url = "udp://" + wake_host_ + ":" + std::to_string(port_);
       wp.width_px = 64;
@@ -204,9 +207,12 @@ Result<std::optional<io::Frame>> RtpH264Receiver::next() {
   }
 }
 
-std::optional<io::Frame> RtpH264Receiver::take_latest() {
+std::optional<io::Frame> RtpH264Receiver::take_latest(Duration max_wait) {
   Shared& s = *shared_;
-  std::lock_guard lock(s.mutex);
+  std::unique_lock lock(s.mutex);
+  if (!s.latest && max_wait > Duration::zero()) {
+    s.changed.wait_for(lock, max_wait, [&] { return s.latest.has_value() || s.ended || s.stop; });
+  }
   if (!s.latest) return std::nullopt;
   std::optional<io::Frame> f = std::move(s.latest);
   s.latest.reset();

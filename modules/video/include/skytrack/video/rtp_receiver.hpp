@@ -7,7 +7,9 @@
 // (async=false: open() returns at once when no sender runs yet; with a live source the sink would
 // otherwise hold the state change to PLAYING, and OpenCV's open() with it, until the first frame)
 // on a reader thread of its own, which keeps only the latest decoded frame: a frame nobody took before
-// the next one arrived is dropped and counted. Each frame is stamped with its arrival time (when the
+// the next one arrived is dropped and counted (Frame::index counts it). A reader starved of CPU can
+// also miss frames inside GStreamer (the appsink keeps one, for fresh arrival stamps); those no index
+// counts. Each frame is stamped with its arrival time (when the
 // decoded image reached the reader) on skytrack's SteadyClock, the clock of onboard::RealTimeline.
 //
 // Threads: the reader thread (started by open(), joined by close() or the destructor) and the caller's.
@@ -35,6 +37,7 @@ struct RtpReceiverParams {
   double first_frame_timeout_s = 10.0; // next() fails when no frame came this long after open(); s (a sender may start later)
   double stall_timeout_s = 3.0;        // next() fails when no frame came this long after the last one; s
   double close_timeout_s = 2.0;        // how long close() waits for the reader thread to return; s
+  bool wake_on_close = true;           // close() sends the reader wake-up keyframes; false only to test the abandonment path
   int decoder_threads = 1;             // avdec_h264 threads; 1: no frame-threading delay, the cores belong to the tracker
   int socket_buffer_bytes = 1 << 20;   // UDP receive buffer (udpsrc buffer-size): a 720p keyframe is ~100-200 kB; bytes
   double fps = 0.0;                    // the stream's nominal rate, reported by fps(); 0: unknown; Hz
@@ -46,6 +49,7 @@ struct RtpReceiverParams {
     v.field("first_frame_timeout_s", first_frame_timeout_s, 0.01, 3600.0);
     v.field("stall_timeout_s", stall_timeout_s, 0.01, 3600.0);
     v.field("close_timeout_s", close_timeout_s, 0.1, 60.0);
+    v.field("wake_on_close", wake_on_close);
     v.field("decoder_threads", decoder_threads, 0, 16);
     v.field("socket_buffer_bytes", socket_buffer_bytes, 0, 1 << 28);
     v.field("fps", fps, 0.0, 1000.0);
@@ -78,8 +82,10 @@ class RtpH264Receiver final : public io::FrameSource {
   // itself returns an Error saying so.
   Result<std::optional<io::Frame>> next() override;
 
-  // The latest frame not yet handed out, without waiting; nullopt when there is none.
-  std::optional<io::Frame> take_latest();
+  // The latest frame not yet handed out; nullopt when there is none. Waits up to max_wait for one to
+  // arrive (zero, the default: never waits), so a live loop can sleep on the video rather than poll it.
+  // Never an Error: health() says whether the stream has stalled.
+  std::optional<io::Frame> take_latest(Duration max_wait = Duration::zero());
 
   // Ok, or the Error next() would give now for a stall (no frame for the time-out) or a stopped pipeline.
   [[nodiscard]] Status health() const;
