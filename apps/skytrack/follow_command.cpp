@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -23,6 +24,7 @@
 #include "overlay.hpp"
 #include "skytrack/autopilot/mavlink_vehicle.hpp"
 #include "skytrack/closed_loop/closed_loop.hpp"
+#include "skytrack/core/logging.hpp"
 #include "skytrack/core/params.hpp"
 #include "skytrack/io/atomic_file.hpp"
 #include "skytrack/io/video_writer.hpp"
@@ -230,6 +232,11 @@ class FollowObserver final : public onboard::RunnerObserver {
 
 int run_follow(const FollowOptions& o) {
   cv::setNumThreads(1);
+  if (logger()->level() > spdlog::level::debug) {
+    // OpenCV's GStreamer backend warns on every live open before the first frame ("cannot query video
+    // width"); the status line and our own messages say what matters. --log-level debug keeps them.
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  }
   FollowConfig cfg;
   if (!o.config.empty()) {
     auto c = load_params_file<FollowConfig>(o.config);
