@@ -27,17 +27,19 @@ Eigen::Vector2d step(const Eigen::Vector2d& target, Eigen::Vector2d& out, Eigen:
   if (da.norm() > da_max) da *= da_max / da.norm();
   accel += da;
   Eigen::Vector2d next = out + accel * dt;
-  // About to step past the target: land on it when the jerk limit allows that acceleration, else
-  // keep the limited step (a sliver of overshoot that the next step takes back).
+  // About to step past the target: land on it when the jerk limit allows that acceleration and, for a
+  // target that then stays, the step back to none; else keep the limited step (a sliver of overshoot that
+  // the next step takes back). The acceleration of the landing step is kept as the state, so the next
+  // step's jerk is measured from it (resetting it to zero there let the next step double the jerk limit
+  // when the target moved on at once, as the follower's does).
   if (dist > 0 && (target - next).dot(e) < 0) {
     const Eigen::Vector2d a_exact = e / dt;
-    if ((a_exact - a_prev).norm() <= da_max * (1.0 + 1e-9)) {
+    if ((a_exact - a_prev).norm() <= da_max * (1.0 + 1e-9) && a_exact.norm() <= da_max * (1.0 + 1e-9)) {
       accel = a_exact;
       next = target;
     }
   }
   out = next;
-  if (out == target) accel = Eigen::Vector2d::Zero();
   return out;
 }
 

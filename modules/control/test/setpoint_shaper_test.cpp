@@ -24,15 +24,14 @@ Trace run(SetpointShaper& s, const std::vector<VelocityCommand>& targets) {
   return t;
 }
 
+// Acceleration |a_k| and jerk |a_k - a_(k-1)| / dt as vectors (the second difference of the output).
 void expect_within_limits(const Trace& t, const ShaperParams& p) {
-  double prev_a = 0.0;
+  Vec2 prev_a(0.0, 0.0);
   for (std::size_t k = 1; k < t.out.size(); ++k) {
-    const double dvx = t.out[k].vx_m_s - t.out[k - 1].vx_m_s;
-    const double dvy = t.out[k].vy_m_s - t.out[k - 1].vy_m_s;
-    const double a = std::hypot(dvx, dvy) / kDt;
-    EXPECT_LE(a, p.max_accel_m_s2 + 1e-9) << k;
+    const Vec2 a = Vec2(t.out[k].vx_m_s - t.out[k - 1].vx_m_s, t.out[k].vy_m_s - t.out[k - 1].vy_m_s) / kDt;
+    EXPECT_LE(a.norm(), p.max_accel_m_s2 + 1e-9) << k;
     if (k > 1) {
-      EXPECT_LE(std::abs(a - prev_a) / kDt, p.max_jerk_m_s3 + 1e-6) << k;
+      EXPECT_LE((a - prev_a).norm() / kDt, p.max_jerk_m_s3 + 1e-6) << k;
     }
     prev_a = a;
   }
@@ -89,6 +88,20 @@ TEST(SetpointShaper, RandomTargetsNeverBreakTheLimitsAndDirectionIsKept) {
   for (std::size_t k = 1; k < t.out.size(); ++k)
     EXPECT_LE(std::abs(t.out[k].yaw_rate_rad_s - t.out[k - 1].yaw_rate_rad_s) / kDt,
               deg_to_rad(p.max_yaw_accel_deg_s2) + 1e-9);
+}
+
+// The follower's command moves on every step: a step, then small wanders around it. The shaper lands on
+// the target and must measure the next step's jerk from the landing's acceleration.
+TEST(SetpointShaper, ATargetThatMovesOnAfterTheLandingKeepsTheJerkLimit) {
+  ShaperParams p;
+  SetpointShaper s(p);
+  std::vector<VelocityCommand> targets;
+  for (int k = 0; k < 300; ++k) {
+    const double wander = k < 5 ? 0.0 : 0.08 * std::sin(0.9 * k) + 0.05 * std::sin(2.3 * k);
+    targets.push_back({k < 5 ? 0.0 : 2.5 + wander, 0.5 * wander, 0.0});
+  }
+  const Trace t = run(s, targets);
+  expect_within_limits(t, p);
 }
 
 TEST(SetpointShaper, DisabledPassesEverythingThrough) {

@@ -168,6 +168,8 @@ TEST(SwitchingStrategy, NumericInputsRealiseEveryCombination) {
 
 TEST(SwitchingStrategy, ThresholdsAreInclusiveAsInThePaper) {
   StrategyParams p;
+  p.hysteresis_m = 0.0;  // the paper's rule (the default guards it)
+  p.min_dwell_s = 0.0;
   SwitchingStrategy s(p);
   const DistanceBand b = distance_band(5.0, p);
   StrategyInput in;
@@ -193,7 +195,7 @@ TEST(SwitchingStrategy, ThresholdsAreInclusiveAsInThePaper) {
 }
 
 // A distance that wanders around d_max with noise: the paper's rule switches at every crossing of
-// the noise; with the optional hysteresis and dwell time it switches once per real excursion and
+// the noise; with the hysteresis and dwell time it switches once per real excursion and
 // never twice within the dwell time.
 TEST(SwitchingStrategy, HysteresisAndDwellStopChattering) {
   struct Count {
@@ -220,6 +222,8 @@ TEST(SwitchingStrategy, HysteresisAndDwellStopChattering) {
     return c;
   };
   StrategyParams paper;
+  paper.hysteresis_m = 0.0;
+  paper.min_dwell_s = 0.0;
   StrategyParams guarded;
   guarded.hysteresis_m = 0.4;
   guarded.min_dwell_s = 1.0;

@@ -36,6 +36,16 @@ std::optional<cv::Rect2d> FixedSelection::select(const CameraFrame& frame) {
 
 namespace {
 
+Status check_shaper(const control::ShaperParams& p) {
+  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
+  if (!positive(p.max_accel_m_s2) || !positive(p.max_jerk_m_s3) || !positive(p.max_yaw_accel_deg_s2) ||
+      !positive(p.max_yaw_jerk_deg_s3))
+    return make_error(ErrorCode::kInvalidArgument,
+                      "OnboardRunner: shaper limits (max_accel_m_s2, max_jerk_m_s3, max_yaw_accel_deg_s2, "
+                      "max_yaw_jerk_deg_s3) must be positive and finite");
+  return ok_status();
+}
+
 template <class T>
 void set_noting(T& field, const T& value, const char* key, std::vector<std::string>& overrides) {
   if (field == value) return;
@@ -66,6 +76,14 @@ AdaptedParams adapt_pipeline_params(const pipeline::PipelineParams& params, cons
   return a;
 }
 
+control::ShaperParams adapt_shaper_params(const control::ShaperParams& params, const VehicleInfo& vehicle,
+                                          std::vector<std::string>& overrides) {
+  control::ShaperParams s = params;
+  if (vehicle.max_accel_m_s2 > 0.0) set_noting(s.max_accel_m_s2, vehicle.max_accel_m_s2, "shaper.max_accel_m_s2", overrides);
+  if (vehicle.max_jerk_m_s3 > 0.0) set_noting(s.max_jerk_m_s3, vehicle.max_jerk_m_s3, "shaper.max_jerk_m_s3", overrides);
+  return s;
+}
+
 Result<std::unique_ptr<OnboardRunner>> OnboardRunner::create(const RunnerParams& params,
                                                              const pipeline::PipelineParams& pipeline_params,
                                                              const pipeline::NavFilterParams& nav_params,
@@ -74,13 +92,18 @@ Result<std::unique_ptr<OnboardRunner>> OnboardRunner::create(const RunnerParams&
                                                              VehicleLink& vehicle, TargetSelector& selector) {
   if (!(params.control_hz > 0.0) || !std::isfinite(params.control_hz))
     return make_error(ErrorCode::kInvalidArgument, "OnboardRunner: control_hz must be positive and finite");
+  if (auto st = check_shaper(params.shaper); !st) return st.error();
   AdaptedParams adapted{pipeline_params, {}};
   const CameraMount mount = camera.mount();
-  if (params.adapt_to_hardware) adapted = adapt_pipeline_params(pipeline_params, mount, vehicle.info());
+  RunnerParams runner_params = params;
+  if (params.adapt_to_hardware) {
+    adapted = adapt_pipeline_params(pipeline_params, mount, vehicle.info());
+    runner_params.shaper = adapt_shaper_params(params.shaper, vehicle.info(), adapted.overrides);
+  }
   auto pipe = pipeline::Pipeline::create(adapted.params, camera.camera(), std::move(tracker));
   if (!pipe) return pipe.error();
   std::unique_ptr<OnboardRunner> r(
-      new OnboardRunner(params, std::move(*pipe), nav_params, timeline, camera, vehicle, selector));
+      new OnboardRunner(runner_params, std::move(*pipe), nav_params, timeline, camera, vehicle, selector));
   r->overrides_ = std::move(adapted.overrides);
   r->gimbal_controllable_ = mount.gimbal_controllable;
   return r;
@@ -95,7 +118,8 @@ OnboardRunner::OnboardRunner(const RunnerParams& params, pipeline::Pipeline pipe
       timeline_(timeline),
       camera_(camera),
       vehicle_(vehicle),
-      selector_(selector) {
+      selector_(selector),
+      shaper_(params.shaper) {
   hold_altitude_m_ = pipeline_->params().altitude_setpoint_m;
 }
 
@@ -242,9 +266,37 @@ Status OnboardRunner::control_step(Timestamp now) {
     co = pipeline_->control(now, *nav_now);
     stats_.pipeline_wall_s += sw.elapsed_s();
     mode_ = co->follower.mode;
-    ev.setpoint.v_m_s = Vec3(co->follower.command.vx_m_s, co->follower.command.vy_m_s, 0.0);
-    ev.setpoint.yaw_rate_rad_s = co->follower.command.yaw_rate_rad_s;
+    const control::VelocityCommand& h = co->follower.command;
+    if (!params_.shaper.enabled) {
+      ev.setpoint.v_m_s = Vec3(h.vx_m_s, h.vy_m_s, 0.0);
+      ev.setpoint.yaw_rate_rad_s = h.yaw_rate_rad_s;
+    } else {
+      // Shaped in the world frame, where the airframe accelerates, and sent in it: the heading frame turns
+      // with the yaw (a constant world velocity reads there as a changing one), and taking the shaped
+      // velocity back into it with the estimated yaw would add that estimate's noise to the set-points.
+      const double yaw = nav_now->yaw_rad();
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      control::VelocityCommand world;
+      world.vx_m_s = c * h.vx_m_s - s * h.vy_m_s;
+      world.vy_m_s = s * h.vx_m_s + c * h.vy_m_s;
+      world.yaw_rate_rad_s = h.yaw_rate_rad_s;
+      if (!shaper_running_) {
+        // At the selection, or when the vehicle state returns: from what the vehicle flies now.
+        control::VelocityCommand measured;
+        measured.vx_m_s = nav_now->v_world_m_s.x();
+        measured.vy_m_s = nav_now->v_world_m_s.y();
+        measured.yaw_rate_rad_s = 0.0;  // it was sent none while holding
+        shaper_.reset(measured, now);
+        shaper_running_ = true;
+      }
+      const control::VelocityCommand shaped = shaper_.shape(world, now);
+      ev.setpoint.frame = VelocityFrame::kWorldNed;
+      ev.setpoint.v_m_s = Vec3(shaped.vx_m_s, shaped.vy_m_s, 0.0);
+      ev.setpoint.yaw_rate_rad_s = shaped.yaw_rate_rad_s;
+    }
     ev.setpoint.altitude_m = co->altitude_setpoint_m;
+  } else {
+    shaper_running_ = false;  // zero at the hold height, sent as it is
   }
   ev.output = co ? &*co : nullptr;
   if (auto st = vehicle_.send_velocity(ev.setpoint); !st) return st;

@@ -39,9 +39,15 @@ struct Recorder final : RunnerObserver {
   }
   void on_frame_error(Timestamp, const Error&) override { ++errors; }
   void on_control(const ControlEvent& e) override {
-    control.push_back(e);
+    control.push_back(e);  // its pointers are only valid during the call: copies below
+    control.back().output = nullptr;
+    control.back().nav = nullptr;
     control_active.push_back(e.output != nullptr);
+    outputs.push_back(e.output ? std::optional<pipeline::ControlOutput>(*e.output) : std::nullopt);
+    navs.push_back(e.nav ? std::optional<pipeline::NavState>(*e.nav) : std::nullopt);
   }
+  std::vector<std::optional<pipeline::ControlOutput>> outputs;
+  std::vector<std::optional<pipeline::NavState>> navs;
   void on_finish(const RunnerStats&) override { ++finishes; }
 };
 
@@ -51,6 +57,7 @@ struct Rig {
   ScriptedVehicle vehicle;
   FixedSelection selector;
   RunnerParams params;
+  pipeline::PipelineParams pipeline;
   Recorder recorder;
   Rig(double end_s, double fps, double latency_s, std::function<cv::Rect(double)> box,
       std::function<double(double)> yaw = [](double) { return 0.0; }, int64_t select_index = 0)
@@ -59,7 +66,7 @@ struct Rig {
         vehicle(timeline, std::move(yaw)),
         selector(cv::Rect2d(300, 160, 40, 40), select_index) {}
   Result<RunnerStats> run(std::vector<std::string>* overrides = nullptr) {
-    auto r = OnboardRunner::create(params, pipeline::PipelineParams{}, pipeline::NavFilterParams{},
+    auto r = OnboardRunner::create(params, pipeline, pipeline::NavFilterParams{},
                                    std::make_unique<SquareTracker>(), timeline, camera, vehicle, selector);
     if (!r) return r.error();
     (*r)->add_observer(&recorder);
@@ -188,6 +195,101 @@ TEST(OnboardRunner, TheSameSourcesGiveTheSameSetpoints) {
     EXPECT_EQ(a.vehicle.velocity[k].yaw_rate_rad_s, b.vehicle.velocity[k].yaw_rate_rad_s);
   }
   ASSERT_EQ(a.vehicle.gimbal.size(), b.vehicle.gimbal.size());
+}
+
+// The set-point shaper between the follower and the vehicle (issue 13): a target far up in the frame and to
+// the right makes the follower jump to a speed and a yaw rate at the selection; what the vehicle gets ramps
+// within the shaper's limits, in world NED, while the vehicle turns.
+struct SentProfile {
+  double peak_accel = 0, peak_jerk = 0, peak_yaw_accel = 0, peak_yaw_jerk = 0, max_speed = 0;
+};
+SentProfile profile(const std::vector<Vec2>& v, const std::vector<double>& yaw_rate, double dt) {
+  SentProfile p;
+  Vec2 a_prev(0, 0);
+  double ya_prev = 0;
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    const Vec2 a = (v[k] - v[k - 1]) / dt;
+    const double ya = (yaw_rate[k] - yaw_rate[k - 1]) / dt;
+    p.peak_accel = std::max(p.peak_accel, a.norm());
+    p.peak_yaw_accel = std::max(p.peak_yaw_accel, std::abs(ya));
+    if (k > 1) {
+      p.peak_jerk = std::max(p.peak_jerk, (a - a_prev).norm() / dt);
+      p.peak_yaw_jerk = std::max(p.peak_yaw_jerk, std::abs(ya - ya_prev) / dt);
+    }
+    a_prev = a;
+    ya_prev = ya;
+  }
+  for (const Vec2& x : v) p.max_speed = std::max(p.max_speed, x.norm());
+  return p;
+}
+
+TEST(OnboardRunner, TheShaperLimitsWhatTheVehicleGetsNotWhatTheFollowerWants) {
+  const auto right = [](double) { return cv::Rect(540, 160, 30, 30); };
+  const auto turning = [](double t) { return 0.4 * t; };
+  Rig rig(4.0, 25.0, 0.0, right, turning);
+  rig.selector = FixedSelection(cv::Rect2d(540, 160, 30, 30));
+  // A band that ends below the target's 5 m: the follower follows at once.
+  rig.pipeline.follower.strategy.theta1_deg = 5.0;
+  rig.pipeline.follower.strategy.theta2_deg = 10.0;
+  rig.params.control_hz = 10.0;
+  rig.vehicle.vehicle_info.max_accel_m_s2 = 0.5;  // taken over by the shaper
+  rig.params.shaper.max_jerk_m_s3 = 2.0;          // tighter than the follower's own ramp
+  rig.params.shaper.max_yaw_accel_deg_s2 = 20.0;
+  rig.params.shaper.max_yaw_jerk_deg_s3 = 100.0;
+  std::vector<std::string> overrides;
+  auto stats = rig.run(&overrides);
+  ASSERT_TRUE(stats) << stats.error().message;
+  EXPECT_NE(std::find(overrides.begin(), overrides.end(), "shaper.max_accel_m_s2: 3 -> 0.5"), overrides.end())
+      << ::testing::PrintToString(overrides);
+  std::vector<Vec2> wanted, sent;
+  std::vector<double> wanted_yaw, sent_yaw;
+  for (std::size_t k = 0; k < rig.recorder.control.size(); ++k) {
+    const ControlEvent& c = rig.recorder.control[k];
+    if (!rig.recorder.outputs[k]) continue;
+    EXPECT_EQ(c.setpoint.frame, VelocityFrame::kWorldNed);
+    // The follower's heading-frame command in world NED, with the yaw the runner used.
+    const double yaw = rig.recorder.navs[k]->yaw_rad();
+    const auto& h = rig.recorder.outputs[k]->follower.command;
+    wanted.emplace_back(std::cos(yaw) * h.vx_m_s - std::sin(yaw) * h.vy_m_s,
+                        std::sin(yaw) * h.vx_m_s + std::cos(yaw) * h.vy_m_s);
+    wanted_yaw.push_back(h.yaw_rate_rad_s);
+    sent.push_back(c.setpoint.v_m_s.head<2>());
+    sent_yaw.push_back(c.setpoint.yaw_rate_rad_s);
+  }
+  ASSERT_GT(sent.size(), 30u);
+  const SentProfile w = profile(wanted, wanted_yaw, 0.1), g = profile(sent, sent_yaw, 0.1);
+  const control::ShaperParams& limits = rig.params.shaper;
+  // The follower asks for more than the limits allow (else this test shows nothing) ...
+  EXPECT_GT(w.max_speed, 1.0);
+  EXPECT_GT(w.peak_accel, 2.0 * 0.5);
+  EXPECT_GT(w.peak_yaw_accel, deg_to_rad(limits.max_yaw_accel_deg_s2));
+  // ... and the vehicle gets it within them.
+  EXPECT_LE(g.peak_accel, 0.5 + 1e-9);
+  EXPECT_LE(g.peak_jerk, limits.max_jerk_m_s3 + 1e-6);
+  EXPECT_LE(g.peak_yaw_accel, deg_to_rad(limits.max_yaw_accel_deg_s2) + 1e-9);
+  EXPECT_LE(g.peak_yaw_jerk, deg_to_rad(limits.max_yaw_jerk_deg_s3) + 1e-6);
+  EXPECT_GT(g.max_speed, 0.5);  // and still gets moving
+}
+
+TEST(OnboardRunner, AShaperTurnedOffSendsTheFollowersCommandAsItIs) {
+  const auto far_right = [](double) { return cv::Rect(560, 4, 30, 30); };
+  Rig rig(2.0, 25.0, 0.0, far_right, [](double t) { return 0.4 * t; });
+  rig.selector = FixedSelection(cv::Rect2d(560, 4, 30, 30));
+  rig.params.shaper.enabled = false;
+  auto stats = rig.run();
+  ASSERT_TRUE(stats) << stats.error().message;
+  int active = 0;
+  for (std::size_t k = 0; k < rig.recorder.control.size(); ++k) {
+    const ControlEvent& c = rig.recorder.control[k];
+    if (!rig.recorder.outputs[k]) continue;
+    ++active;
+    const auto& h = rig.recorder.outputs[k]->follower.command;
+    EXPECT_EQ(c.setpoint.frame, VelocityFrame::kHeading);
+    EXPECT_EQ(c.setpoint.v_m_s.x(), h.vx_m_s);
+    EXPECT_EQ(c.setpoint.v_m_s.y(), h.vy_m_s);
+    EXPECT_EQ(c.setpoint.yaw_rate_rad_s, h.yaw_rate_rad_s);
+  }
+  EXPECT_GT(active, 20);
 }
 
 TEST(OnboardRunner, RejectsAMissingTrackerAndABadControlRate) {

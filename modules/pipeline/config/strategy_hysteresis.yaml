@@ -1,7 +1,8 @@
 # `skytrack sim --config` parameters (closed_loop::ClosedLoopParams): seed 000's switchable strategy with the two
-# optional guards against chattering at the band edge d_max (control/tracking_strategy.hpp). The paper states
-# none (both 0 by default); with the band's edge as the following law's set-point E(d) = d_max (eq. 9), the
-# vehicle otherwise switches between observing and following at almost every control step there.
+# guards against chattering at the band edge d_max (control/tracking_strategy.hpp). The paper states none; these
+# values are the default since issue 13, and this file names them (strategy_paper.yaml is the unguarded rule).
+# 1 m and 1 s were chosen by hand for the Lyapunov vs PID comparison (commit d5f4369) and measured on seeds 1-20
+# (docs/BENCHMARKS.md); nothing tuned them.
 pipeline:
   follower:
     strategy:

@@ -171,6 +171,14 @@ void SimRecorder::on_control(const onboard::ControlEvent& e) {
   c.gimbal_yaw_rad = g.gimbal.yaw_rad;
   c.true_distance_m = (c.p_world_target_m - c.p_world_uav_m).norm();
   c.true_band = control::distance_band(c.uav_altitude_m, strategy_);
+  if (e.setpoint.frame == onboard::VelocityFrame::kWorldNed) {
+    c.v_world_sent_m_s = e.setpoint.v_m_s.head<2>();
+  } else {
+    const double cy = std::cos(c.uav_yaw_rad), sy = std::sin(c.uav_yaw_rad);
+    const Vec3& v = e.setpoint.v_m_s;
+    c.v_world_sent_m_s = Vec2(cy * v.x() - sy * v.y(), sy * v.x() + cy * v.y());
+  }
+  c.sent_yaw_rate_rad_s = e.setpoint.yaw_rate_rad_s;
   if (const pipeline::ControlOutput* co = e.output) {
     c.active = true;
     c.p_world_uav_nav_m = e.nav->p_world_m;
@@ -242,7 +250,10 @@ Result<RunResult> run_closed_loop(const sim::Scenario& scenario, uint64_t seed, 
   }
   onboard::RunnerParams runner_params;
   runner_params.control_hz = scenario.rates.control_hz;
-  runner_params.adapt_to_hardware = false;  // done above, with the target's height
+  runner_params.adapt_to_hardware = false;  // done above (pipeline) and here (shaper), with the target's height
+  runner_params.shaper = params.shaper;
+  if (params.adapt_to_scenario)
+    runner_params.shaper = onboard::adapt_shaper_params(params.shaper, vehicle_info(scenario), result.overrides);
   const SelectionParams selection{params.select_visible_fraction, params.select_margin_px, params.select_min_side_px};
   TruthSelector selector(session, selection);
   auto runner = onboard::OnboardRunner::create(runner_params, pipeline_params, params.nav, std::move(*tracker), session,

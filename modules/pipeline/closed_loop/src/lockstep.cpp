@@ -25,7 +25,10 @@ onboard::VehicleInfo vehicle_info(const sim::Scenario& sc) {
     i.max_yaw_rate_deg_s = model.yaw_rate_max_deg_s;
   };
   switch (v.model) {
-    case sim::VehicleModel::kPointMass: take("simulator (point mass)", v.point_mass); break;
+    case sim::VehicleModel::kPointMass:
+      take("simulator (point mass)", v.point_mass);
+      i.max_accel_m_s2 = v.point_mass.accel_max_m_s2;  // the other models state no acceleration limit
+      break;
     case sim::VehicleModel::kQuadrotor: take("simulator (quadrotor)", v.quadrotor); break;
     case sim::VehicleModel::kArDroneHuang: take("simulator (AR.Drone, Huang)", v.ardrone_huang); break;
     case sim::VehicleModel::kArDronePereira: take("simulator (AR.Drone, Pereira)", v.ardrone_pereira); break;

@@ -137,6 +137,32 @@ RunMetrics compute_metrics(const std::vector<FrameRecord>& frames, const std::ve
     prev = &c;
   }
   if (n_active == 0) m.min_distance_m = 0.0;
+  {
+    // The sent set-points in world NED: total variation per second, peak acceleration and jerk.
+    double tv = 0.0, t_first = 0.0, t_last = 0.0;
+    bool have_u = false, have_a = false;
+    Vec2 u_prev{0, 0}, a_prev{0, 0};
+    double t_prev = 0.0;
+    for (const ControlRecord& c : control) {
+      if (!c.active) continue;
+      const Vec2 u = c.v_world_sent_m_s;
+      if (have_u && c.t_s > t_prev) {
+        const double dt = c.t_s - t_prev;
+        tv += (u - u_prev).norm();
+        const Vec2 a = (u - u_prev) / dt;
+        m.command_peak_accel_m_s2 = std::max(m.command_peak_accel_m_s2, a.norm());
+        if (have_a) m.command_peak_jerk_m_s3 = std::max(m.command_peak_jerk_m_s3, (a - a_prev).norm() / dt);
+        a_prev = a;
+        have_a = true;
+      }
+      if (!have_u) t_first = c.t_s;
+      t_last = c.t_s;
+      u_prev = u;
+      t_prev = c.t_s;
+      have_u = true;
+    }
+    if (t_last > t_first) m.command_total_variation_m_s2 = tv / (t_last - t_first);
+  }
   m.following_distance_rmse_m = rms(dist_sq, n_active);
   m.target_position_rmse_m = rms(pos_sq, n_est);
   m.target_velocity_rmse_m_s = rms(vel_sq, n_est);

@@ -27,7 +27,8 @@ const std::vector<std::string>& aggregated_keys() {
   static const std::vector<std::string> keys = {
       "target_in_view_fraction", "frames_tracked_fraction", "following_distance_rmse_m", "target_position_rmse_m",
       "target_velocity_rmse_m_s", "occlusions", "reacquired_occlusions", "command_total_variation", "realtime_factor",
-      "realtime_factor_cpu", "yaw_rate_total_variation_rad_s", "relative_position_rmse_m", "distance_estimate_rmse_m", "mean_distance_m",
+      "realtime_factor_cpu", "yaw_rate_total_variation_rad_s", "command_total_variation_m_s2", "command_peak_accel_m_s2",
+      "command_peak_jerk_m_s3", "relative_position_rmse_m", "distance_estimate_rmse_m", "mean_distance_m",
       "lost_fraction", "observing_fraction", "following_fraction", "hold_fraction", "false_lock_events",
       "false_lock_false_alarms", "await_operator_fraction"};
   return keys;
@@ -39,7 +40,8 @@ Status write_control_csv(const fs::path& path, const std::vector<ControlRecord>&
   std::ostringstream f;
   f << "t_s,active,phase,mode,uav_n,uav_e,uav_yaw_deg,uav_alt_m,uav_vn,uav_ve,target_n,target_e,target_vn,target_ve,"
        "est_valid,est_n,est_e,est_vn,est_ve,nav_n,nav_e,true_d_m,est_d_m,d_min_m,d_max_m,cmd_vx,cmd_vy,"
-       "cmd_yaw_rate_deg_s,gimbal_pitch_deg,gimbal_yaw_deg,lost_stage,altitude_setpoint_m\n";
+       "cmd_yaw_rate_deg_s,gimbal_pitch_deg,gimbal_yaw_deg,lost_stage,altitude_setpoint_m,sent_vn,sent_ve,"
+       "sent_yaw_rate_deg_s\n";
   f << std::setprecision(6) << std::fixed;
   for (const auto& c : rows) {
     f << c.t_s << ',' << (c.active ? 1 : 0) << ',' << pipeline::to_string(c.phase) << ',' << mode_name(c.mode) << ','
@@ -51,7 +53,8 @@ Status write_control_csv(const fs::path& path, const std::vector<ControlRecord>&
       << c.p_world_uav_nav_m.y() << ',' << c.true_distance_m << ',' << c.estimated_distance_m << ','
       << c.true_band.d_min_m << ',' << c.true_band.d_max_m << ',' << c.command.vx_m_s << ',' << c.command.vy_m_s << ','
       << rad_to_deg(c.command.yaw_rate_rad_s) << ',' << rad_to_deg(c.gimbal_pitch_rad) << ','
-      << rad_to_deg(c.gimbal_yaw_rad) << ',' << control::to_string(c.lost_stage) << ',' << c.altitude_setpoint_m << '\n';
+      << rad_to_deg(c.gimbal_yaw_rad) << ',' << control::to_string(c.lost_stage) << ',' << c.altitude_setpoint_m << ','
+      << c.v_world_sent_m_s.x() << ',' << c.v_world_sent_m_s.y() << ',' << rad_to_deg(c.sent_yaw_rate_rad_s) << '\n';
   }
   return io::write_file_atomic(path.string(), f.str());
 }
@@ -88,6 +91,9 @@ nlohmann::json metrics_json(const RunMetrics& m) {
   j["realtime_factor"] = m.realtime_factor;
   j["realtime_factor_cpu"] = m.realtime_factor_cpu;
   j["yaw_rate_total_variation_rad_s"] = m.yaw_rate_total_variation_rad_s;
+  j["command_total_variation_m_s2"] = m.command_total_variation_m_s2;
+  j["command_peak_accel_m_s2"] = m.command_peak_accel_m_s2;
+  j["command_peak_jerk_m_s3"] = m.command_peak_jerk_m_s3;
   j["relative_position_rmse_m"] = m.relative_position_rmse_m;
   j["distance_estimate_rmse_m"] = m.distance_estimate_rmse_m;
   j["mean_distance_m"] = m.mean_distance_m;
@@ -250,7 +256,9 @@ std::string aggregate_summary(const nlohmann::json& agg, int runs, uint64_t firs
      << agg["false_lock_false_alarms_total"].get<int64_t>() << "), following-distance RMSE "
      << format_number("%.2f", agg["following_distance_rmse_m"]["mean"].get<double>()) << " m mean, target position RMSE "
      << format_number("%.2f", agg["target_position_rmse_m"]["mean"].get<double>()) << " m mean, command total variation "
-     << format_number("%.1f", agg["command_total_variation"]["mean"].get<double>()) << " m/s mean, "
+     << format_number("%.1f", agg["command_total_variation"]["mean"].get<double>()) << " m/s mean (sent: "
+     << format_number("%.2f", agg["command_total_variation_m_s2"]["mean"].get<double>()) << " m/s^2, peak jerk "
+     << format_number("%.0f", agg["command_peak_jerk_m_s3"]["max"].get<double>()) << " m/s^3 max), "
      << format_number("%.1f", agg["realtime_factor"]["mean"].get<double>()) << "x real time mean\n";
   return os.str();
 }

@@ -159,5 +159,43 @@ TEST(Metrics, SpreadOfRuns) {
   EXPECT_DOUBLE_EQ(e.mean, 0.0);
 }
 
+// The sent set-points' smoothness (issue 13), by hand: at 10 Hz, u = 0, 0, 2.5, 2.5, 2.5 (a step) then
+// (2.5, 1) (a step sideways). Accelerations 0, 25, 0, 0, 10 m/s^2; jerks 250, 250, 0, 100 m/s^3. Total
+// variation 2.5 + 1 = 3.5 m/s over 0.5 s: 7 m/s^2. An inactive step in between is skipped.
+TEST(Metrics, SentSetpointSmoothnessIsTheSecondDifferenceOfTheWorldVelocity) {
+  std::vector<ControlRecord> c;
+  const Vec2 u[] = {{0, 0}, {0, 0}, {2.5, 0}, {2.5, 0}, {2.5, 0}, {2.5, 1.0}};
+  for (int k = 0; k < 6; ++k) {
+    ControlRecord r;
+    r.t_s = 0.1 * k;
+    r.active = true;
+    r.v_world_sent_m_s = u[k];
+    c.push_back(r);
+    if (k == 3) {
+      ControlRecord idle;  // not counted
+      idle.t_s = 0.35;
+      idle.v_world_sent_m_s = Vec2(40, 40);
+      c.push_back(idle);
+    }
+  }
+  const RunMetrics m = compute_metrics({}, c, EvaluationParams{});
+  EXPECT_NEAR(m.command_total_variation_m_s2, 3.5 / 0.5, 1e-9);
+  EXPECT_NEAR(m.command_peak_accel_m_s2, 25.0, 1e-9);
+  EXPECT_NEAR(m.command_peak_jerk_m_s3, 250.0, 1e-9);
+  // A ramp at exactly 3 m/s^2 has no jerk after its start.
+  std::vector<ControlRecord> ramp;
+  for (int k = 0; k < 20; ++k) {
+    ControlRecord r;
+    r.t_s = 0.1 * k;
+    r.active = true;
+    r.v_world_sent_m_s = Vec2(0.3 * k, 0.0);
+    ramp.push_back(r);
+  }
+  const RunMetrics mr = compute_metrics({}, ramp, EvaluationParams{});
+  EXPECT_NEAR(mr.command_peak_accel_m_s2, 3.0, 1e-9);
+  EXPECT_NEAR(mr.command_peak_jerk_m_s3, 0.0, 1e-6);
+  EXPECT_NEAR(mr.command_total_variation_m_s2, 3.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace skytrack::closed_loop

@@ -8,8 +8,13 @@
 //            vehicle state at the frame's capture time (NavFilter::state_at(t_capture)) and now
 //            before the selection: the TargetSelector (the operator) may give the target's box
 //            after it: Pipeline::process_frame -> gimbal set-point to the VehicleLink at once
-//          at the control rate: Pipeline::control -> velocity and yaw-rate set-point to the VehicleLink
-//          (before the selection, or while the vehicle state is unknown: zero velocity at the hold height)
+//          at the control rate: Pipeline::control -> velocity and yaw-rate set-point
+//            -> control::SetpointShaper (acceleration and jerk limits) -> the VehicleLink, in world NED (the
+//            follower's heading-frame command turned with the estimated yaw); with shaper.enabled false the
+//            follower's command goes as it is, in the heading frame
+//          (before the selection, or while the vehicle state is unknown: zero velocity at the hold height,
+//          unshaped; the shaper then starts again from the vehicle's measured velocity; in the strategy's
+//          hold, the target lost, it keeps running, so the vehicle brakes within its limits)
 //
 // Time is handled here and only here: the control schedule is t_start + k / control_hz (integer ns), a
 // frame's vehicle state is the one at its capture time, its latency is now - t_capture. Metrics, logs,
@@ -25,6 +30,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "skytrack/control/setpoint_shaper.hpp"
 #include "skytrack/core/result.hpp"
 #include "skytrack/core/time.hpp"
 #include "skytrack/onboard/camera_source.hpp"
@@ -41,11 +47,14 @@ struct RunnerParams {
   double max_duration_s = 0.0;     // stop after this long on the Timeline (0: when a source ends); s
   bool adapt_to_hardware = true;   // take gimbal, camera offset, vehicle limits and hold height from the
                                    // CameraMount and VehicleInfo (each value changed is listed in overrides())
+  control::ShaperParams shaper;    // between the pipeline's follower and the vehicle (issue 13); its
+                                   // acceleration and jerk limits come from VehicleInfo where it knows them
   template <class V>
   void visit(V& v) {
     v.field("control_hz", control_hz, 0.1, 1000.0);
     v.field("max_duration_s", max_duration_s, 0.0, 1e7);
     v.field("adapt_to_hardware", adapt_to_hardware);
+    v.section("shaper", shaper);
   }
 };
 
@@ -116,6 +125,11 @@ struct AdaptedParams {
 AdaptedParams adapt_pipeline_params(const pipeline::PipelineParams& params, const CameraMount& mount,
                                     const VehicleInfo& vehicle);
 
+// The shaper's limits for a vehicle: its max_accel_m_s2 and max_jerk_m_s3 where it states them (non-zero).
+// `overrides` gets "shaper.key: old -> new" for each value that changed.
+control::ShaperParams adapt_shaper_params(const control::ShaperParams& params, const VehicleInfo& vehicle,
+                                          std::vector<std::string>& overrides);
+
 class OnboardRunner {
  public:
   // The sources must outlive the runner. Errors: no tracker, invalid parameters or camera.
@@ -160,6 +174,8 @@ class OnboardRunner {
   double hold_altitude_m_ = 5.0;
   bool gimbal_controllable_ = true;   // the camera's mount, read once at creation
   int64_t control_index_ = 0;
+  control::SetpointShaper shaper_;
+  bool shaper_running_ = false;       // false: the next pipeline command restarts it from the measured velocity
 };
 
 }  // namespace skytrack::onboard

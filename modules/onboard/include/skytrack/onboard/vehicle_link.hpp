@@ -76,6 +76,8 @@ struct VehicleInfo {
   double max_speed_m_s = 6.0;             // horizontal speed the vehicle accepts; m/s
   double max_yaw_rate_deg_s = 90.0;       // deg/s
   double hold_altitude_m = 5.0;           // height it flies at (and holds before the target is selected); m
+  double max_accel_m_s2 = 0.0;            // horizontal acceleration it can fly; m/s^2 (0: not known)
+  double max_jerk_m_s3 = 0.0;             // horizontal jerk it can fly; m/s^3 (0: not known)
 };
 
 enum class VelocityFrame {

@@ -25,6 +25,7 @@
 
 #include "skytrack/closed_loop/lockstep.hpp"
 #include "skytrack/closed_loop/metrics.hpp"
+#include "skytrack/control/setpoint_shaper.hpp"
 #include "skytrack/core/result.hpp"
 #include "skytrack/pipeline/nav_filter.hpp"
 #include "skytrack/onboard/runner.hpp"
@@ -43,11 +44,14 @@ struct ClosedLoopParams {
   double select_margin_px = 8.0;         // ... and its box is this far inside the image; px
   double select_min_side_px = 8.0;       // ... and at least this big; px
   bool adapt_to_scenario = true;      // copy gimbal, camera offset, vehicle limits and heights from the scenario
+  control::ShaperParams shaper;       // the onboard runner's set-point shaper (onboard::RunnerParams::shaper);
+                                      // with adapt_to_scenario, the point-mass vehicle's accel_max_m_s2
   template <class V>
   void visit(V& v) {
     v.section("pipeline", pipeline);
     v.section("nav", nav);
     v.section("evaluation", evaluation);
+    v.section("shaper", shaper);
     v.field("select_visible_fraction", select_visible_fraction, 0.0, 1.0);
     v.field("select_margin_px", select_margin_px, 0.0, 1000.0);
     v.field("select_min_side_px", select_min_side_px, 1.0, 1000.0);

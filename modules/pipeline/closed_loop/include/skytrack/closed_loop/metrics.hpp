@@ -21,7 +21,15 @@
 //   false_lock_events          frames the pipeline's false-lock monitor fired on (false_lock_false_alarms: with
 //                              the box centre on the true target, i.e. the monitor was wrong)
 //   command_total_variation    sum over control steps of |v_k - v_(k-1)| of the horizontal velocity command, m/s
-//                              (seed 000 Fig. 9(b): the smoother law has the smaller total variation)
+//                              (seed 000 Fig. 9(b): the smoother law has the smaller total variation); the
+//                              follower's command, before the runner's set-point shaper
+//   Of the set-points sent to the vehicle (after the shaper) in world NED (one sent in the heading frame turned
+//   with the vehicle's true yaw at its step), u_k, at times t_k, over the control steps after the selection
+//   (issue 13):
+//   command_total_variation_m_s2  sum of |u_k - u_(k-1)| divided by the time they span: per second of flight
+//   command_peak_accel_m_s2    max |a_k|, a_k = (u_k - u_(k-1)) / (t_k - t_(k-1))
+//   command_peak_jerk_m_s3     max |a_k - a_(k-1)| / (t_k - t_(k-1)): the second difference of the set-points
+//                              (a step of 2.5 m/s at 10 Hz reads 250 m/s^3)
 
 #include <cstdint>
 #include <string>
@@ -103,7 +111,10 @@ struct ControlRecord {
   Vec2 p_world_target_est_m{0, 0};
   Vec2 v_world_target_est_m_s{0, 0};
   double estimated_distance_m = 0.0;         // d the follower used
-  control::VelocityCommand command;
+  control::VelocityCommand command;          // the follower's (the pipeline's output)
+  Vec2 v_world_sent_m_s{0, 0};               // the velocity set-point sent (after the shaper), world NED (a
+                                             // heading-frame one turned with the vehicle's true yaw)
+  double sent_yaw_rate_rad_s = 0.0;
   control::LostStage lost_stage = control::LostStage::kNone;  // the lost-target behaviour's stage
   double altitude_setpoint_m = 0.0;
 };
@@ -128,6 +139,9 @@ struct RunMetrics {
   std::vector<double> reacquisition_time_s;
   double command_total_variation = 0.0;        // m/s
   double yaw_rate_total_variation_rad_s = 0.0; // the same for the yaw-rate command, rad/s
+  double command_total_variation_m_s2 = 0.0;   // of the sent set-points, per second (see the top)
+  double command_peak_accel_m_s2 = 0.0;
+  double command_peak_jerk_m_s3 = 0.0;
   double realtime_factor = 0.0;                // simulated / wall-clock time (filled by the runner)
   double realtime_factor_cpu = 0.0;            // simulated / process CPU time (all threads)
   // Also reported.
