@@ -79,9 +79,20 @@ def plot_run(plt, run_dir):
     fig, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     lost = [r["phase"] == "lost" for r in control]
     observing = [r["mode"] == "observing" for r in control]
+    # What went to the vehicle after the set-point shaper (issue 13; world NED in control.csv), in the same
+    # heading frame as the follower's command (turned back with the true yaw).
+    sent = {}
+    if control and "sent_vn" in control[0]:
+        yaw = [math.radians(float(r["uav_yaw_deg"])) for r in control]
+        vn, ve = col(control, "sent_vn"), col(control, "sent_ve")
+        sent["cmd_vx"] = [math.cos(y) * n + math.sin(y) * e for y, n, e in zip(yaw, vn, ve)]
+        sent["cmd_vy"] = [-math.sin(y) * n + math.cos(y) * e for y, n, e in zip(yaw, vn, ve)]
+        sent["cmd_yaw_rate_deg_s"] = col(control, "sent_yaw_rate_deg_s")
     for ax, key, label in ((axes[0], "cmd_vx", "v_x command (m/s)"), (axes[1], "cmd_vy", "v_y command (m/s)"),
                            (axes[2], "cmd_yaw_rate_deg_s", "yaw-rate command (deg/s)")):
-        ax.plot(t, col(control, key), color="k", lw=0.9)
+        ax.plot(t, col(control, key), color="k", lw=0.9, label="follower")
+        if key in sent:
+            ax.plot(t, sent[key], color="tab:orange", lw=0.9, label="sent (shaped)")
         shade(ax, t, observing, "tab:green", "observing")
         shade(ax, t, lost, "tab:red", "lost (hover)")
         ax.set_ylabel(label)

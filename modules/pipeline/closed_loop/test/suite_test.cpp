@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <set>
 
+#include "skytrack/closed_loop/closed_loop.hpp"
 #include "skytrack/closed_loop/report.hpp"
+#include "skytrack/core/params.hpp"
 
 namespace fs = std::filesystem;
 
@@ -207,6 +209,38 @@ TEST(SuiteTable, RowsPerSeedSetAndRollUps) {
   auto png = suite_plot_png(t, "title");
   ASSERT_TRUE(png.ok());
   EXPECT_EQ(png->substr(1, 3), "PNG");
+}
+
+// The named `skytrack sim --config` files all load; the paper's strategy and the default guards are what
+// they say (issue 13 made hysteresis and dwell the default), and the shaper is reachable from YAML.
+TEST(NamedConfigs, EveryPipelineConfigLoadsAndTheStrategyFilesSayWhatTheyAre) {
+  const fs::path dir = fs::path(SKYTRACK_SOURCE_DIR) / "modules" / "pipeline" / "config";
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    auto p = load_params_file<ClosedLoopParams>(e.path().string());
+    EXPECT_TRUE(p.ok()) << e.path() << ": " << (p.ok() ? "" : p.error().message);
+  }
+  EXPECT_GE(files, 6);
+  auto paper = load_params_file<ClosedLoopParams>((dir / "strategy_paper.yaml").string());
+  ASSERT_TRUE(paper.ok());
+  EXPECT_EQ(paper->pipeline.follower.strategy.hysteresis_m, 0.0);
+  EXPECT_EQ(paper->pipeline.follower.strategy.min_dwell_s, 0.0);
+  auto guarded = load_params_file<ClosedLoopParams>((dir / "strategy_hysteresis.yaml").string());
+  ASSERT_TRUE(guarded.ok());
+  const control::StrategyParams defaults;
+  EXPECT_EQ(guarded->pipeline.follower.strategy.hysteresis_m, defaults.hysteresis_m);
+  EXPECT_EQ(guarded->pipeline.follower.strategy.min_dwell_s, defaults.min_dwell_s);
+  EXPECT_GT(defaults.hysteresis_m, 0.0);
+  EXPECT_GT(defaults.min_dwell_s, 0.0);
+  auto shaper = load_params<ClosedLoopParams>(YAML::Load("{shaper: {enabled: false, max_jerk_m_s3: 4}}"), "c.yaml");
+  ASSERT_TRUE(shaper.ok()) << shaper.error().message;
+  EXPECT_FALSE(shaper->shaper.enabled);
+  EXPECT_EQ(shaper->shaper.max_jerk_m_s3, 4.0);
+  auto bad = load_params<ClosedLoopParams>(YAML::Load("{shaper: {max_accel_m_s2: 0}}"), "c.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("max_accel_m_s2"), std::string::npos) << bad.error().message;
 }
 
 }  // namespace
