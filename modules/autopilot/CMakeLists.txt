@@ -5,5 +5,5 @@ skytrack_add_module(NAME autopilot
 )
 
 skytrack_add_test(NAME autopilot_test
-  SOURCES test/mavlink_vehicle_test.cpp test/emulator_test.cpp
+  SOURCES test/mavlink_vehicle_test.cpp test/emulator_test.cpp test/stream_transport_test.cpp
   DEPS skytrack::autopilot)
