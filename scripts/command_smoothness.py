@@ -13,7 +13,7 @@ unchanged) are measured the same way as new ones:
   peak acceleration            max |u_k - u_(k-1)| / dt, m/s^2
   peak jerk                    max |a_k - a_(k-1)| / dt, m/s^3
 Per label: mean (median for the per-run maxima too) over the runs, following RMSE, target in view, occlusions
-re-acquired, failed runs (in view < 98 % or an occlusion not re-acquired). Python 3 standard library only.
+re-acquired, failed runs (target in view < 98 % of the time, as docs/BENCHMARKS.md counts them). Python 3 standard library only.
 """
 import csv
 import glob
@@ -64,7 +64,7 @@ def summarise(label, out_dir):
             assert abs(s["command_total_variation_m_s2"] - m["tv_per_s"]) < 1e-3 * max(1.0, m["tv_per_s"]), d
         m.update(seed=s["seed"], rmse=s["following_distance_rmse_m"], in_view=s["target_in_view_fraction"],
                  occ=s["occlusions"], reacq=s["reacquired_occlusions"], tv_old=s["command_total_variation"])
-        m["failed"] = m["in_view"] < 0.98 or m["reacq"] < m["occ"]
+        m["failed"] = m["in_view"] < 0.98
         runs.append(m)
     if not runs:
         sys.exit(f"{out_dir}: no seed_* runs")
@@ -87,7 +87,7 @@ def main(argv):
     rows = [summarise(*p.split("=", 1)) for p in pairs]
     print("| run | seeds | sent set-points: total variation per s (m/s^2), mean | peak acceleration (m/s^2), mean / max "
           "| peak jerk (m/s^3), median / max | following RMSE (m), mean / median | target in view, mean (min) "
-          "| occlusions re-acquired | failed runs | follower's command total variation (m/s), mean |")
+          "| occlusions re-acquired | failed runs (in view < 98 %) | follower's command total variation (m/s), mean |")
     print("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: |")
     for r in rows:
         failed = f"{len(r['failed'])}" + (f" {r['failed']}" if r["failed"] else "")
