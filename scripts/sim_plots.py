@@ -10,6 +10,10 @@ Usage:
         distance.png           true and estimated distance with the eq. 7 band, and the excursion from it
   sim_plots.py compare OUT_PNG LABEL=RUN_DIR [LABEL=RUN_DIR ...]
       Fig. 9: the same seed under different following laws: top views and velocity commands side by side.
+  sim_plots.py follow RUN_DIR
+      A `skytrack follow` flight (pipeline_control.csv, pipeline_frames.csv): writes RUN_DIR/follow.png with
+      the velocity and yaw-rate set-points sent, the estimated distance with the tracker's state, and each
+      frame's latency from its arrival to its set-point on the wire.
   sim_plots.py error-map CSV OUT_PNG
       Fig. 8: pseudocolour map of the relative distance-estimation error over gimbal pitch and yaw, from the
       distance_error_map.csv that `skytrack sim --distance-error-map` writes.
@@ -189,6 +193,43 @@ def plot_compare(plt, out_png, pairs):
     plt.close(fig)
 
 
+def plot_follow(plt, run_dir):
+    control = load_csv(os.path.join(run_dir, "pipeline_control.csv"))
+    frames = [r for r in load_csv(os.path.join(run_dir, "pipeline_frames.csv")) if r["status"] != ""]
+    t0 = float(control[0]["t_s"])
+    t = [float(r["t_s"]) - t0 for r in control]
+    fig, ax = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+    ax[0].plot(t, col(control, "cmd_vx_m_s"), label="vx (sent)")
+    ax[0].plot(t, col(control, "cmd_vy_m_s"), label="vy (sent)")
+    ax[0].set_ylabel("m/s")
+    a2 = ax[0].twinx()
+    a2.plot(t, col(control, "cmd_yaw_rate_deg_s"), color="tab:green", alpha=0.6, label="yaw rate")
+    a2.set_ylabel("deg/s")
+    ax[0].legend(loc="upper left")
+    ax[0].set_title("set-points sent to the vehicle")
+    ax[1].plot(t, col(control, "distance_m"), label="estimated distance")
+    shade(ax[1], t, [r["phase"] == "lost" for r in control], "tab:red", "target lost")
+    shade(ax[1], t, [r["mode"] == "following" for r in control], "tab:blue", "following")
+    ax[1].set_ylabel("m")
+    ax[1].legend(loc="upper left")
+    camera_latency_s = 0.0
+    try:
+        with open(os.path.join(run_dir, "summary.json"), encoding="utf-8") as f:
+            camera_latency_s = float(json.load(f).get("camera_latency_s", 0.0))
+    except (OSError, ValueError):
+        pass
+    if frames:
+        tf = [float(r["t_now_s"]) - t0 for r in frames]
+        lat = [float(r["t_now_s"]) - float(r["t_capture_s"]) - camera_latency_s for r in frames]
+        ax[2].plot(tf, [1e3 * v for v in lat], ".", markersize=2, label="arrival to set-point on the wire")
+        ax[2].set_ylabel("ms")
+        ax[2].legend(loc="upper left")
+    ax[2].set_xlabel("s since the first control step")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "follow.png"), dpi=110)
+    plt.close(fig)
+
+
 def plot_error_map(plt, csv_path, out_png):
     rows = load_csv(csv_path)
     pitches = sorted({float(r["pitch_deg"]) for r in rows})
@@ -225,6 +266,8 @@ def main(argv):
     try:
         if argv[1] == "run" and len(argv) == 3:
             plot_run(plt, argv[2])
+        elif argv[1] == "follow" and len(argv) == 3:
+            plot_follow(plt, argv[2])
         elif argv[1] == "compare" and len(argv) >= 4:
             plot_compare(plt, argv[2], argv[3:])
         elif argv[1] == "error-map" and len(argv) == 4:

@@ -24,6 +24,7 @@
 #include "overlay.hpp"
 #include "skytrack/autopilot/mavlink_vehicle.hpp"
 #include "skytrack/closed_loop/closed_loop.hpp"
+#include "skytrack/closed_loop/report.hpp"
 #include "skytrack/core/logging.hpp"
 #include "skytrack/core/params.hpp"
 #include "skytrack/io/atomic_file.hpp"
@@ -79,6 +80,7 @@ struct FollowOptions {
   double connect_timeout_s = 10.0;
   std::string output = "out/follow";
   bool no_video = false;
+  bool no_plots = false;
   bool quiet = false;
 };
 
@@ -400,6 +402,7 @@ int run_follow(const FollowOptions& o) {
   nlohmann::json j;
   j["command"] = "skytrack follow --vehicle " + o.vehicle_url + " --video " + o.video;
   j["tracker"] = o.tracker;
+  j["camera_latency_s"] = cfg.camera.latency_s;
   j["autopilot"] = autopilot::to_string(vehicle.autopilot());
   j["final_mode"] = vehicle.mode();
   j["released_to_hold"] = onboard::to_string(released);
@@ -435,6 +438,12 @@ int run_follow(const FollowOptions& o) {
   if (!tlog_error.empty()) j["flight_log_error"] = tlog_error;
   if (observer.video) j["video_file"] = fs::path(observer.video->path()).filename().string();
   if (!observer.video_error.empty()) j["video_error"] = observer.video_error;
+  if (!o.no_plots && stats && stats->control_steps > 1) {
+    if (auto st = closed_loop::run_sim_plots({"follow", o.output}, (fs::path(o.output) / "plot.log").string(), SKYTRACK_SOURCE_DIR); !st)
+      j["plot_error"] = st.error().message;
+    else
+      j["plot"] = "follow.png";
+  }
   if (auto st = io::write_file_atomic((fs::path(o.output) / "summary.json").string(), j.dump(2) + "\n"); !st)
     std::cerr << "skytrack follow: " << st.error().message << "\n";
   if (!stats) {
@@ -479,6 +488,7 @@ void add_follow_command(CLI::App& app, CommandRun& run) {
       ->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "Output folder")->capture_default_str();
   cmd->add_flag("--no-video", opt->no_video, "Do not write the annotated video");
+  cmd->add_flag("--no-plots", opt->no_plots, "Do not draw follow.png");
   cmd->add_flag("-q,--quiet", opt->quiet, "No status line");
   cmd->callback([opt, &run] { run = [opt] { return run_follow(*opt); }; });
 }
