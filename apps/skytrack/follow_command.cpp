@@ -9,9 +9,12 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/highgui.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/core/utils/logger.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -70,6 +73,7 @@ struct FollowOptions {
   std::string vehicle_url;
   std::string video;
   std::string roi;
+  bool select = false;
   std::string tracker = "kcf-onboard";
   std::string tracker_config;
   std::string config;
@@ -112,6 +116,58 @@ class LinkSelection final : public onboard::TargetSelector {
   double latency_s_;
   std::optional<autopilot::TrackRequest> pending_;
 };
+
+// --select: the live video in a window where the operator drags a box around the target; the box is
+// taken for the frame shown when the mouse button is released (the window shows every frame as it
+// comes, so that is the present one). Never blocks the runner: the link keeps streaming meanwhile.
+class WindowSelection final : public onboard::TargetSelector {
+ public:
+  WindowSelection() {
+    cv::namedWindow(kWindow, cv::WINDOW_AUTOSIZE);
+    cv::setMouseCallback(kWindow, &WindowSelection::on_mouse, this);
+  }
+  ~WindowSelection() override { cv::destroyWindow(kWindow); }
+  std::optional<cv::Rect2d> select(const onboard::CameraFrame& frame) override {
+    frame.image.copyTo(shown_);
+    if (dragging_) cv::rectangle(shown_, cv::Rect(start_, now_), cv::Scalar(0, 255, 255), 2);
+    cv::putText(shown_, "drag a box around the target", cv::Point(10, 24), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+                cv::Scalar(0, 255, 255), 2);
+    cv::imshow(kWindow, shown_);
+    cv::waitKey(1);
+    if (!done_) return std::nullopt;
+    done_ = false;
+    const cv::Rect2d box(cv::Rect(start_, now_));
+    if (box.width < 4 || box.height < 4) return std::nullopt;  // a click, not a box
+    return box;
+  }
+
+ private:
+  static constexpr const char* kWindow = "skytrack follow: select the target";
+  static void on_mouse(int event, int x, int y, int /*flags*/, void* self) {
+    auto* w = static_cast<WindowSelection*>(self);
+    if (event == cv::EVENT_LBUTTONDOWN) {
+      w->dragging_ = true;
+      w->start_ = w->now_ = cv::Point(x, y);
+    } else if (event == cv::EVENT_MOUSEMOVE && w->dragging_) {
+      w->now_ = cv::Point(x, y);
+    } else if (event == cv::EVENT_LBUTTONUP && w->dragging_) {
+      w->dragging_ = false;
+      w->now_ = cv::Point(x, y);
+      w->done_ = true;
+    }
+  }
+  cv::Mat shown_;
+  bool dragging_ = false, done_ = false;
+  cv::Point start_, now_;
+};
+
+bool has_display() {
+  for (const char* var : {"DISPLAY", "WAYLAND_DISPLAY"}) {
+    const char* v = std::getenv(var);
+    if (v != nullptr && *v != '\0') return true;
+  }
+  return false;
+}
 
 // The steady clock, ended by Ctrl-C/SIGTERM.
 class FollowTimeline final : public onboard::Timeline {
@@ -259,6 +315,11 @@ int run_follow(const FollowOptions& o) {
       return kExitUsage;
     }
   }
+  if (o.select && !roi.has_value() && !has_display()) {
+    std::cerr << "skytrack follow: --select needs a display to draw the box on, and there is none (DISPLAY and "
+                 "WAYLAND_DISPLAY are unset); pass --roi x,y,w,h, or select from a ground station\n";
+    return kExitUsage;
+  }
   std::optional<PinholeCamera> calibration;
   if (!o.calibration.empty()) {
     auto c = load_camera(o.calibration);
@@ -362,9 +423,13 @@ int run_follow(const FollowOptions& o) {
   std::unique_ptr<onboard::TargetSelector> selector;
   if (roi)
     selector = std::make_unique<onboard::FixedSelection>(*roi);
+  else if (o.select)
+    selector = std::make_unique<WindowSelection>();
   else
     selector = std::make_unique<LinkSelection>(vehicle, cfg.camera.latency_s);
-  if (!roi && !o.quiet) std::cerr << "skytrack follow: waiting for the target's selection from the ground station\n";
+  if (!roi && !o.quiet)
+    std::cerr << "skytrack follow: waiting for the target's selection "
+              << (o.select ? "in the video window\n" : "from the ground station\n");
   FollowTimeline timeline(cfg.runner.max_duration_s);
   camera.set_on_frame([&timeline] { timeline.notify(); });  // a frame is worked on as it arrives
   auto runner = onboard::OnboardRunner::create(cfg.runner, cfg.pipeline, cfg.nav, std::move(*tracker), timeline, camera,
@@ -468,7 +533,10 @@ void add_follow_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--video", opt->video,
                   "Video: udp://:5600 (H.264 over RTP), a camera index, a stream URL, or a file (played at its frame rate)")
       ->required();
-  cmd->add_option("--roi", opt->roi, "Target box x,y,w,h in pixels of the first frame (default: wait for a ground station's selection)");
+  auto* roi = cmd->add_option("--roi", opt->roi,
+                              "Target box x,y,w,h in pixels of the first frame (default: wait for a ground station's selection)");
+  cmd->add_flag("--select", opt->select, "Drag a box around the target in a window showing the live video (needs a display)")
+      ->excludes(roi);
   cmd->add_option("--tracker", opt->tracker, "Tracker name (see `skytrack trackers`)")->capture_default_str();
   cmd->add_option("--tracker-config", opt->tracker_config, "YAML map of tracker parameters")->check(CLI::ExistingFile);
   cmd->add_option("--config", opt->config,

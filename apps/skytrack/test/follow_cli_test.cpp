@@ -23,6 +23,12 @@ TEST_F(FollowCli, ABadConnectionUrlIsAUsageError) {
   EXPECT_NE(tracker.err.find("nope"), std::string::npos) << tracker.err;
 }
 
+TEST_F(FollowCli, SelectWithoutADisplayIsAUsageError) {
+  const RunResult r = run("follow --vehicle udp://127.0.0.1:0 --video 0 --select --output o");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_NE(r.err.find("--select needs a display"), std::string::npos) << r.err;
+}
+
 TEST_F(FollowCli, NoAutopilotIsAClearErrorAfterTheTimeout) {
   const RunResult r = run("follow --vehicle udp://127.0.0.1:0 --video 0 --connect-timeout 0.3 --output o -q");
   EXPECT_EQ(r.rc, 1) << r.err;
