@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "skytrack/tinydrone/tinydrone_kcf_tracker.hpp"
 #include "skytrack/tinydrone/tinydrone_tracker.hpp"
+#include "skytrack/vision/colour_blob_tracker.hpp"
 #include "skytrack/vision/kcf_tracker.hpp"
 
 namespace skytrack::app {
@@ -11,6 +12,7 @@ vision::TrackerRegistry make_tracker_registry() {
   vision::TrackerRegistry registry;
   vision::register_opencv_trackers(registry);
   vision::register_kcf_trackers(registry);
+  vision::register_colour_blob_tracker(registry);
   tinydrone::register_tinydrone_trackers(registry);
   tinydrone::register_tinydrone_kcf_trackers(registry);
   return registry;

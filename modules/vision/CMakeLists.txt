@@ -36,6 +36,7 @@ skytrack_add_module(NAME vision
     src/kcf_variants.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/generated/kcf_variants_data.cpp
     src/kcf_tracker.cpp
+    src/colour_blob_tracker.cpp
   PUBLIC_DEPS skytrack::core skytrack::detection opencv_core opencv_imgproc
   PRIVATE_DEPS opencv_tracking opencv_video
 )
@@ -66,3 +67,12 @@ skytrack_add_test(NAME kcf_test
     test/small_target_test.cpp
     test/appearance_verifier_test.cpp
   DEPS skytrack::vision opencv_imgproc opencv_imgcodecs)
+
+# Seed 003's colour-segmentation tracker (issue 14 item 1).
+skytrack_add_test(NAME colour_blob_test
+  SOURCES test/colour_blob_tracker_test.cpp
+  DEPS skytrack::vision opencv_imgproc)
+
+skytrack_add_benchmark(NAME colour_blob_bench
+  SOURCES bench/colour_blob_bench.cpp
+  DEPS skytrack::vision opencv_imgproc)
