@@ -407,3 +407,43 @@ TEST_F(Cli, AHardKillLeavesEveryWrittenRowReadable) {
 }
 
 }  // namespace
+
+namespace {
+
+// Seed 003's colour-blob tracker through `skytrack track`: a red rectangle moving over a grey floor
+// in an image folder, its HSV parameters from --tracker-config, a bad hue rejected by name.
+TEST_F(Cli, ColourBlobTracksARedRectangleAndRejectsABadHue) {
+  const fs::path folder = dir_ / "red";
+  fs::create_directories(folder);
+  for (int i = 0; i < 6; ++i) {
+    cv::Mat img(360, 640, CV_8UC3, cv::Scalar(110, 115, 120));
+    img(cv::Rect(200 + 10 * i, 150, 60, 40)).setTo(cv::Scalar(40, 30, 200));
+    img(cv::Rect(500, 300, 10, 10)).setTo(cv::Scalar(40, 30, 200));  // a smaller distractor
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", i);
+    cv::imwrite((folder / name).string(), img);
+  }
+  {
+    std::ofstream(dir_ / "blob.yaml") << "hue_min_deg: 300\nhue_max_deg: 25\nred_difference_min: 60\n";
+    std::ofstream(dir_ / "bad_blob.yaml") << "hue_min_deg: 400\n";
+  }
+  const auto r = run("track --quiet -t colour-blob --tracker-config " + out("blob.yaml") + " -i " + quote(folder.string()) +
+                     " --roi 200,150,60,40 --no-video -o " + out("o"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto lines = read_lines(dir_ / "o/track.csv");
+  ASSERT_EQ(lines.size(), 7u);
+  EXPECT_EQ(lines[0], kHeader);
+  for (int i = 1; i < 6; ++i) {
+    const auto f = split(lines[static_cast<std::size_t>(i) + 1], ',');
+    ASSERT_EQ(f.size(), 8u);
+    EXPECT_NEAR(std::stod(f[2]), 200 + 10 * i, 1e-6) << lines[static_cast<std::size_t>(i) + 1];
+    EXPECT_NEAR(std::stod(f[3]), 150, 1e-6);
+    EXPECT_EQ(f[7], "tracking");
+  }
+  const auto bad = run("track --quiet -t colour-blob --tracker-config " + out("bad_blob.yaml") + " -i " + quote(folder.string()) +
+                       " --roi 200,150,60,40 --no-video -o " + out("o2"));
+  EXPECT_NE(bad.rc, 0);
+  EXPECT_CONTAINS(bad.err, "hue_min_deg");
+}
+
+}  // namespace
