@@ -7,11 +7,12 @@ add_executable(skytrack
   overlay.cpp
   bench_command.cpp
   sim_command.cpp
+  delay_command.cpp
 )
 target_link_libraries(skytrack PRIVATE skytrack::core skytrack::io skytrack::vision CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(skytrack PRIVATE skytrack::eval opencv_highgui opencv_imgproc)
 target_link_libraries(skytrack PRIVATE skytrack::tinydrone)
-target_link_libraries(skytrack PRIVATE skytrack::closed_loop skytrack::onboard)
+target_link_libraries(skytrack PRIVATE skytrack::closed_loop skytrack::onboard skytrack::servo)
 target_compile_definitions(skytrack PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
 skytrack_target_defaults(skytrack)
 

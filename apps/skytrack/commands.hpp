@@ -22,5 +22,6 @@ void add_track_command(CLI::App& app, CommandRun& run);
 void add_bench_command(CLI::App& app, CommandRun& run);
 void add_trackers_command(CLI::App& app, CommandRun& run);
 void add_sim_command(CLI::App& app, CommandRun& run);
+void add_delay_command(CLI::App& app, CommandRun& run);
 
 }  // namespace skytrack::app

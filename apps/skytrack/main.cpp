@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   skytrack::app::add_bench_command(app, run);
   skytrack::app::add_trackers_command(app, run);
   skytrack::app::add_sim_command(app, run);
+  skytrack::app::add_delay_command(app, run);
   app.footer(
       "Run `skytrack COMMAND --help` for the options of a command.\n"
       "Start with `skytrack track`: it tracks the drone in the built-in clip and writes out/track/.\n"

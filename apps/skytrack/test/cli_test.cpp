@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -444,6 +445,27 @@ TEST_F(Cli, ColourBlobTracksARedRectangleAndRejectsABadHue) {
                        " --roi 200,150,60,40 --no-video -o " + out("o2"));
   EXPECT_NE(bad.rc, 0);
   EXPECT_CONTAINS(bad.err, "hue_min_deg");
+}
+
+}  // namespace
+
+namespace {
+
+// `skytrack delay` on a log whose image area is seen 61 samples after the altitude (seed 003 sec. 4.3.1).
+TEST_F(Cli, DelayFindsTheLagBetweenTwoLoggedColumns) {
+  {
+    std::ofstream csv(dir_ / "log.csv");
+    csv << "t_s,altitude_m,target_area_px\n";
+    const auto h = [](double k) { return 1.5 + 0.4 * std::sin(k * 0.065 * 2 * M_PI / 8.0) + 0.15 * std::sin(k * 0.065 * 2 * M_PI / 3.1 + 0.7); };
+    for (int k = 0; k < 500; ++k) csv << k * 0.065 << "," << h(k) << "," << 5000.0 / (h(k - 61) * h(k - 61)) << "\n";
+  }
+  const auto r = run("delay --csv " + out("log.csv") + " -a altitude_m -b target_area_px --invert-b --sample-period 0.065");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_CONTAINS(r.out, "lag_samples 61\n");
+  EXPECT_CONTAINS(r.out, "lag_s 3.965");
+  const auto missing = run("delay --csv " + out("log.csv") + " -a altitude_m -b area");
+  EXPECT_EQ(missing.rc, 1);
+  EXPECT_CONTAINS(missing.err, "no column 'area'");
 }
 
 }  // namespace
