@@ -104,7 +104,7 @@ struct CentroidServoParams {
 // Checks visit()'s ranges; the error names the field.
 Status validate(const CentroidServoParams& p);
 
-// Eq. 4.5 as printed: (v_x, v_y) = lambda (x_i,p - x*_i,p) / Z_c, pixels, with Table 4.2's lambda.
+// Eq. 4.5 as printed: (v_x, v_y) = lambda (x_i,p - x*_i,p) / Z_c, pixels, with Table 4.2's lambda; depth_m > 0.
 Vec2 ibvs_centroid_thesis(const Vec2& centroid_px, const Vec2& desired_px, double depth_m, const CentroidServoParams& p);
 // Eq. 4.3 with eq. 4.4's L_e^+ = -I: (v_x, v_y) = -lambda (t_cf - t*_cf) in x and y, m.
 Vec2 pbvs_centroid_thesis(const Vec3& t_cam_target_m, const Vec3& t_cam_target_desired_m, const CentroidServoParams& p);
