@@ -112,6 +112,15 @@ Vec2 ibvs_translation_xy(const Vec2& xy, const Vec2& xy_desired, double z, doubl
   return lambda * z_hat * (xy - xy_desired);
 }
 
+Vec6 pbvs_velocity(const Vec3& t, const Vec3& t_star, const Mat3& R_desired_cam, double lambda) {
+  const Eigen::AngleAxisd aa(R_desired_cam);
+  const Vec3 theta_u = aa.angle() * aa.axis();
+  Vec6 v;
+  v.head<3>() = -lambda * ((t_star - t) + t.cross(theta_u));  // eq. 2.26 (C&H 2006 eq. 24)
+  v.tail<3>() = -lambda * theta_u;
+  return v;
+}
+
 Status validate(const CentroidServoParams& params) {
   struct Check {
     std::string error;

@@ -265,5 +265,36 @@ TEST(Ibvs, ThesisCentroidLawConvergesAtItsImpliedRate) {
   EXPECT_LT(e.norm(), 0.4 * e0.norm());
 }
 
+// Six-DOF PBVS on a kinematic camera: t_cf - t*_cf and theta u both decay as exp(-lambda t), the
+// target's origin on the straight image line to its desired place.
+TEST(Pbvs, SixDofLawDecaysExponentiallyOnAStraightImageLine) {
+  const double lambda = 0.7, dt = 1e-4;
+  const Vec3 p_world_target(0.0, 0.0, 1.5);  // the desired camera is the world frame
+  const Vec3 t_star = p_world_target;
+  Pose cam;
+  cam.p = Vec3(0.2, -0.15, -0.3);
+  cam.R = (Eigen::AngleAxisd(0.4, Vec3::UnitZ()) * Eigen::AngleAxisd(0.15, Vec3::UnitX())).toRotationMatrix();
+  const Vec3 e_t0 = cam.to_cam(p_world_target) - t_star;
+  const Eigen::AngleAxisd aa0(cam.R);
+  const Vec3 theta_u0 = aa0.angle() * aa0.axis();
+  const Vec2 img0 = feature(cam.to_cam(p_world_target)).xy, img_star = feature(t_star).xy;
+  double max_t_err = 0, max_r_err = 0, max_line = 0;
+  for (int k = 0; k <= 40000; ++k) {
+    const double decay = std::exp(-lambda * k * dt);
+    const Vec3 t = cam.to_cam(p_world_target);
+    const Eigen::AngleAxisd aa(cam.R);  // R_desired_cam = R_world_cam here
+    const Vec3 theta_u = aa.angle() * aa.axis();
+    max_t_err = std::max(max_t_err, (t - t_star - e_t0 * decay).norm());
+    max_r_err = std::max(max_r_err, (theta_u - theta_u0 * decay).norm());
+    const Vec2 d = feature(t).xy - img_star, d0 = img0 - img_star;
+    max_line = std::max(max_line, std::abs(d.x() * d0.y() - d.y() * d0.x()) / d0.norm());
+    cam.integrate(pbvs_velocity(t, t_star, cam.R, lambda), dt);
+  }
+  EXPECT_LT(max_t_err, 1e-3 * e_t0.norm());
+  EXPECT_LT(max_r_err, 1e-3 * theta_u0.norm());
+  EXPECT_LT(max_line, 1e-3 * (img0 - img_star).norm());
+  EXPECT_LT((cam.to_cam(p_world_target) - t_star).norm(), 0.07 * e_t0.norm());  // exp(-2.8)
+}
+
 }  // namespace
 }  // namespace skytrack::servo

@@ -80,6 +80,14 @@ Eigen::VectorXd saturate_each(const Eigen::VectorXd& e, double limit);
 Vec2 ibvs_translation_xy(const Vec2& xy, const Vec2& xy_desired, double depth_m, double depth_desired_m, double lambda,
                          LeEstimate estimate);
 
+// PBVS, six DOF (sec. 2.2.2, eq. 2.23-2.26; Chaumette & Hutchinson 2006 sec. V-A): s = (t_cf, theta u)
+// with t_cf the target frame's origin in the current camera frame and theta u the axis-angle of
+// R_desired_cam (the current camera's orientation in the desired camera's frame), e = (t_cf - t*_cf,
+// theta u) (eq. 2.23). v = -lambda ((t*_cf - t_cf) + [t_cf]x theta u), omega = -lambda theta u: the
+// textbook form of eq. 2.26, which prints the product with t* as a transpose. Both parts of e then
+// decay as exp(-lambda t) and the target's origin moves on a straight line in the image. lambda > 0.
+Vec6 pbvs_velocity(const Vec3& t_cam_target_m, const Vec3& t_cam_target_desired_m, const Mat3& R_desired_cam, double lambda);
+
 // Table 4.2 and the error saturation of sec. 5.2.
 struct CentroidServoParams {
   double ibvs_lambda_x = -0.0001;  // IBVS gain on x_i,p; Table 4.2
