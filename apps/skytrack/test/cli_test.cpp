@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -404,6 +405,67 @@ TEST_F(Cli, AHardKillLeavesEveryWrittenRowReadable) {
     nlohmann::json summary;
     EXPECT_NO_THROW(summary = nlohmann::json::parse(read_text(dir_ / "o/summary.json")));
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Seed 003's colour-blob tracker through `skytrack track`: a red rectangle moving over a grey floor
+// in an image folder, its HSV parameters from --tracker-config, a bad hue rejected by name.
+TEST_F(Cli, ColourBlobTracksARedRectangleAndRejectsABadHue) {
+  const fs::path folder = dir_ / "red";
+  fs::create_directories(folder);
+  for (int i = 0; i < 6; ++i) {
+    cv::Mat img(360, 640, CV_8UC3, cv::Scalar(110, 115, 120));
+    img(cv::Rect(200 + 10 * i, 150, 60, 40)).setTo(cv::Scalar(40, 30, 200));
+    img(cv::Rect(500, 300, 10, 10)).setTo(cv::Scalar(40, 30, 200));  // a smaller distractor
+    char name[32];
+    std::snprintf(name, sizeof name, "f%03d.png", i);
+    cv::imwrite((folder / name).string(), img);
+  }
+  {
+    std::ofstream(dir_ / "blob.yaml") << "hue_min_deg: 300\nhue_max_deg: 25\nred_difference_min: 60\n";
+    std::ofstream(dir_ / "bad_blob.yaml") << "hue_min_deg: 400\n";
+  }
+  const auto r = run("track --quiet -t colour-blob --tracker-config " + out("blob.yaml") + " -i " + quote(folder.string()) +
+                     " --roi 200,150,60,40 --no-video -o " + out("o"));
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto lines = read_lines(dir_ / "o/track.csv");
+  ASSERT_EQ(lines.size(), 7u);
+  EXPECT_EQ(lines[0], kHeader);
+  for (int i = 1; i < 6; ++i) {
+    const auto f = split(lines[static_cast<std::size_t>(i) + 1], ',');
+    ASSERT_EQ(f.size(), 8u);
+    EXPECT_NEAR(std::stod(f[2]), 200 + 10 * i, 1e-6) << lines[static_cast<std::size_t>(i) + 1];
+    EXPECT_NEAR(std::stod(f[3]), 150, 1e-6);
+    EXPECT_EQ(f[7], "tracking");
+  }
+  const auto bad = run("track --quiet -t colour-blob --tracker-config " + out("bad_blob.yaml") + " -i " + quote(folder.string()) +
+                       " --roi 200,150,60,40 --no-video -o " + out("o2"));
+  EXPECT_NE(bad.rc, 0);
+  EXPECT_CONTAINS(bad.err, "hue_min_deg");
+}
+
+}  // namespace
+
+namespace {
+
+// `skytrack delay` on a log whose image area is seen 61 samples after the altitude (seed 003 sec. 4.3.1).
+TEST_F(Cli, DelayFindsTheLagBetweenTwoLoggedColumns) {
+  {
+    std::ofstream csv(dir_ / "log.csv");
+    csv << "t_s,altitude_m,target_area_px\n";
+    const auto h = [](double k) { return 1.5 + 0.4 * std::sin(k * 0.065 * 2 * M_PI / 8.0) + 0.15 * std::sin(k * 0.065 * 2 * M_PI / 3.1 + 0.7); };
+    for (int k = 0; k < 500; ++k) csv << k * 0.065 << "," << h(k) << "," << 5000.0 / (h(k - 61) * h(k - 61)) << "\n";
+  }
+  const auto r = run("delay --csv " + out("log.csv") + " -a altitude_m -b target_area_px --invert-b --sample-period 0.065");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_CONTAINS(r.out, "lag_samples 61\n");
+  EXPECT_CONTAINS(r.out, "lag_s 3.965");
+  const auto missing = run("delay --csv " + out("log.csv") + " -a altitude_m -b area");
+  EXPECT_EQ(missing.rc, 1);
+  EXPECT_CONTAINS(missing.err, "no column 'area'");
 }
 
 }  // namespace
