@@ -33,18 +33,15 @@ TEST(TargetFollower, HoldObserveFollow) {
   EXPECT_EQ(out.command.vy_m_s, 0.0);
   EXPECT_GT(out.command.yaw_rate_rad_s, 0.0);  // target to the right
 
-  // Beyond d_max (and its 1 m hysteresis, after the 1 s dwell): the Lyapunov law moves towards it.
+  // Beyond d_max: the Lyapunov law moves towards it.
   out = f.update(input_at(0.2, 20.0, 0.0));
-  EXPECT_EQ(out.mode, TrackingMode::kObserving);  // the dwell: observing since 0.1 s
-  EXPECT_EQ(out.command.vx_m_s, 0.0);
-  out = f.update(input_at(1.2, 20.0, 0.0));
   EXPECT_EQ(out.mode, TrackingMode::kFollowing);
   EXPECT_NEAR(out.command.vx_m_s, LyapunovParams{}.k1_1_s * (20.0 - out.band.d_max_m), 1e-9);
   EXPECT_NEAR(out.command.vy_m_s, 0.0, 1e-12);
   EXPECT_NEAR(out.lyapunov_v, 0.5 * std::pow(20.0 - out.band.d_max_m, 2), 1e-9);
 
   // Far away: saturated at 6 m/s.
-  out = f.update(input_at(1.3, 80.0, 0.0));
+  out = f.update(input_at(0.3, 80.0, 0.0));
   EXPECT_NEAR(out.command.vx_m_s, 6.0, 1e-12);
 }
 

@@ -1,8 +1,8 @@
 # `skytrack sim --config` parameters (closed_loop::ClosedLoopParams): seed 000's switchable strategy with the two
-# guards against chattering at the band edge d_max (control/tracking_strategy.hpp). The paper states none; these
-# values are the default since issue 13, and this file names them (strategy_paper.yaml is the unguarded rule).
-# 1 m and 1 s were chosen by hand for the Lyapunov vs PID comparison (commit d5f4369) and measured on seeds 1-20
-# (docs/BENCHMARKS.md); nothing tuned them.
+# guards against chattering at the band edge d_max (control/tracking_strategy.hpp). The paper states none, and
+# the default has none (strategy_paper.yaml names that explicitly): on the development seeds 21-40 these guards,
+# with the set-point shaper, lost the target in 7 runs of 20 against 3 with the shaper alone (docs/BENCHMARKS.md).
+# 1 m and 1 s were chosen by hand for the Lyapunov vs PID comparison (commit d5f4369); nothing tuned them.
 pipeline:
   follower:
     strategy:

@@ -229,11 +229,11 @@ TEST(NamedConfigs, EveryPipelineConfigLoadsAndTheStrategyFilesSayWhatTheyAre) {
   EXPECT_EQ(paper->pipeline.follower.strategy.min_dwell_s, 0.0);
   auto guarded = load_params_file<ClosedLoopParams>((dir / "strategy_hysteresis.yaml").string());
   ASSERT_TRUE(guarded.ok());
-  const control::StrategyParams defaults;
-  EXPECT_EQ(guarded->pipeline.follower.strategy.hysteresis_m, defaults.hysteresis_m);
-  EXPECT_EQ(guarded->pipeline.follower.strategy.min_dwell_s, defaults.min_dwell_s);
-  EXPECT_GT(defaults.hysteresis_m, 0.0);
-  EXPECT_GT(defaults.min_dwell_s, 0.0);
+  const control::StrategyParams defaults;  // the paper's rule
+  EXPECT_EQ(defaults.hysteresis_m, 0.0);
+  EXPECT_EQ(defaults.min_dwell_s, 0.0);
+  EXPECT_EQ(guarded->pipeline.follower.strategy.hysteresis_m, 1.0);
+  EXPECT_EQ(guarded->pipeline.follower.strategy.min_dwell_s, 1.0);
   auto shaper = load_params<ClosedLoopParams>(YAML::Load("{shaper: {enabled: false, max_jerk_m_s3: 4}}"), "c.yaml");
   ASSERT_TRUE(shaper.ok()) << shaper.error().message;
   EXPECT_FALSE(shaper->shaper.enabled);

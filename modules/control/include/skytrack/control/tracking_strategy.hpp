@@ -13,12 +13,14 @@
 // d_min, where the vehicle must back away. Following mode works otherwise (the paper's "d <= d_min
 // and d >= d_max" must mean "or").
 //
-// The paper states no hysteresis. Two guards against chattering at the band edges, on by default since
-// issue 13 (with the following law's set-point at d_max, eq. 9, the paper's rule switches at almost
-// every control step there, and a real airframe flies those jumps): a distance margin the band must be
-// left by before observing turns into following, and a minimum dwell time in a mode before switching
-// between observing and following. The paper's unguarded rule: both 0
-// (modules/pipeline/config/strategy_paper.yaml). With no valid target estimate the strategy holds (the vehicle hovers while re-detection
+// The paper states no hysteresis. Two optional guards against chattering at the band edges (with the
+// following law's set-point at d_max, eq. 9, the paper's rule switches at almost every control step there):
+// a distance margin the band must be left by before observing turns into following, and a minimum dwell
+// time in a mode before switching between observing and following
+// (modules/pipeline/config/strategy_hysteresis.yaml: 1 m, 1 s). Off by default: issue 13 made them the
+// default together with the set-point shaper, and on the development seeds 21-40 the guards lost the
+// target in 7 runs of 20 against 3 with the shaper alone (docs/BENCHMARKS.md, "Smooth set-points"); the
+// shaper (onboard runner) is what smooths the commands a vehicle flies. With no valid target estimate the strategy holds (the vehicle hovers while re-detection
 // runs, seed 000 III-B), and re-enters whichever mode the conditions give.
 
 #include <string>
@@ -36,10 +38,10 @@ struct StrategyParams {
   double theta2_deg = 70.0;            // eq. 7 upper off-nadir angle; deg (seed 000 V-B)
   double uav_max_accel_m_s2 = 2.0;     // a_max of the acceleration condition; m/s^2 (assumed, not in the paper)
   bool acceleration_condition = true;  // the |a| > |a_max| and a . v_p < 0 rule of V-B-1
-  double hysteresis_m = 1.0;           // leave the band by this much before observing -> following; m (0: paper;
-                                       // 1.0: ours, chosen by hand, measured on seeds 1-20, docs/BENCHMARKS.md)
-  double min_dwell_s = 1.0;            // least time in observing/following before switching; s (0: paper; 1.0: as
-                                       // hysteresis_m)
+  double hysteresis_m = 0.0;           // leave the band by this much before observing -> following; m (0: paper,
+                                       // the default: 1 m lost targets on development seeds 21-40, docs/BENCHMARKS.md)
+  double min_dwell_s = 0.0;            // least time in observing/following before switching; s (0: paper, as
+                                       // hysteresis_m; strategy_hysteresis.yaml has 1 m and 1 s)
   [[nodiscard]] double theta1_rad() const { return deg_to_rad(theta1_deg); }
   [[nodiscard]] double theta2_rad() const { return deg_to_rad(theta2_deg); }
   template <class V>
