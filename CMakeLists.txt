@@ -5,6 +5,9 @@ project(skytrack VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SKYTRACK_BUILD_TESTS "Build the unit tests" ON)
 option(SKYTRACK_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+# The apps (the skytrack binary) and their end-to-end tests; the `asan` preset builds only the modules
+# and their unit tests (the end-to-end tests run on the release and portable builds).
+option(SKYTRACK_BUILD_APPS "Build the apps and their tests" ON)
 # Only the portable (plain C++) versions of the vector loops: no x86 intrinsics, no target attributes, so
 # the code compiles for generic x86-64 and for aarch64 (skytrack/core/simd.hpp; the `portable` preset).
 option(SKYTRACK_PORTABLE "Build only the portable vector paths (no intrinsics or target attributes)" OFF)
@@ -36,7 +39,9 @@ endif()
 set(SKYTRACK_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(modules)
-add_subdirectory(apps)
+if(SKYTRACK_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
 if(SKYTRACK_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -17,20 +17,28 @@ function(skytrack_add_module)
   skytrack_target_defaults(skytrack_${M_NAME})
 endfunction()
 
-# skytrack_add_test(NAME name SOURCES ... DEPS ...): one gtest executable discovered by CTest.
-# Tests get SKYTRACK_SOURCE_DIR so they can find fixtures and ../shared/datasets.
+# skytrack_add_test(NAME name SOURCES ... DEPS ... [LABEL label]): one gtest executable discovered by
+# CTest. Tests get SKYTRACK_SOURCE_DIR so they can find fixtures and ../shared/datasets. LABEL is a CTest
+# label on each of its tests, which a test preset can leave out (`ctest -LE`): `e2e` for tests that run
+# the skytrack binary end to end, `realtime` for tests on wall-clock time or two processes (the `asan`
+# preset leaves both out; docs/BENCHMARKS.md "Sanitizers").
 function(skytrack_add_test)
   if(NOT SKYTRACK_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(T "" "NAME" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;LABEL" "SOURCES;DEPS" ${ARGN})
+  set(label_property)
+  if(T_LABEL)
+    set(label_property LABELS ${T_LABEL})
+  endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${T_NAME} PRIVATE SKYTRACK_SOURCE_DIR="${SKYTRACK_SOURCE_DIR}")
   skytrack_target_defaults(${T_NAME})
   # LP_NUM_THREADS: Mesa's llvmpipe threads, which the renderer checks against RendererParams::threads
   # (libraries do not set the environment; the default 0 rasterises on the calling thread).
-  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "LP_NUM_THREADS=0")
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "LP_NUM_THREADS=0"
+                       ${label_property})
 endfunction()
 
 # skytrack_add_benchmark(NAME name SOURCES ... DEPS ...): a Google Benchmark executable (not a test).

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's test command: installs dependencies, builds everything, runs every test with CTest; then
 # the same for the portable preset (only the plain C++ vector paths, as on the aarch64 companion); then
-# the libFuzzer targets, briefly.
+# the unit tests under ASan + UBSan; then the libFuzzer targets, briefly.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -12,6 +12,14 @@ start=$(date +%s)
 PRESET=portable scripts/build.sh
 echo "test: the portable build took $(( $(date +%s) - start )) s"
 ctest --preset portable
+# The unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (preset `asan`, GCC, -O1 -g,
+# assertions on; leaks, memory errors and UB fail the test; cmake/lsan.supp holds the third-party leaks).
+# The preset leaves out the end-to-end tests of the binary (label `e2e`) and the real-time ones
+# (`realtime`); they run on the release and portable builds above (issue 17 item 1).
+start=$(date +%s)
+PRESET=asan scripts/build.sh
+ctest --preset asan
+echo "test: the asan build and tests took $(( $(date +%s) - start )) s"
 # Every fuzz target: its seed corpus replayed (a failing seed input fails the tests), then 20 s of
 # fuzzing whose new findings are printed and kept, not failed on (issue 17 item 2; scripts/fuzz.sh).
 start=$(date +%s)
