@@ -19,9 +19,8 @@ endfunction()
 
 # skytrack_add_test(NAME name SOURCES ... DEPS ... [LABEL label]): one gtest executable discovered by
 # CTest. Tests get SKYTRACK_SOURCE_DIR so they can find fixtures and ../shared/datasets. LABEL is a CTest
-# label on each of its tests, which a test preset can leave out (`ctest -LE`): `e2e` for tests that run
-# the skytrack binary end to end, `realtime` for tests on wall-clock time or two processes (the `asan`
-# preset leaves both out; docs/BENCHMARKS.md "Sanitizers").
+# label on each of its tests, which a test preset can leave out (`ctest -LE`): `realtime` for tests on
+# wall-clock time or two processes (the `asan` preset leaves them out; docs/BENCHMARKS.md "Sanitizers").
 function(skytrack_add_test)
   if(NOT SKYTRACK_BUILD_TESTS)
     return()

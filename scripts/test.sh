@@ -14,8 +14,8 @@ echo "test: the portable build took $(( $(date +%s) - start )) s"
 ctest --preset portable
 # The unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (preset `asan`, GCC, -O1 -g,
 # assertions on; leaks, memory errors and UB fail the test; cmake/lsan.supp holds the third-party leaks).
-# The preset leaves out the end-to-end tests of the binary (label `e2e`) and the real-time ones
-# (`realtime`); they run on the release and portable builds above (issue 17 item 1).
+# The preset builds no apps (so not the binary's end-to-end tests) and leaves out tests labelled
+# `realtime`; those run on the release and portable builds above (issue 17 item 1).
 start=$(date +%s)
 PRESET=asan scripts/build.sh
 ctest --preset asan
