@@ -3,6 +3,9 @@
 # `skytrack sim --mavlink` (the simulator as a PX4- or ArduCopter-like vehicle, camera as H.264 RTP) and
 # `skytrack follow`, in real time; then the lockstep run of the same scenario, seed and duration.
 #   scripts/two_process.sh OUT [SEED] [DURATION_S] [SCENARIO_YAML] [px4|ardupilot]
+# Environment: PIN=1 runs the simulator on CPU 0 and the companion on CPU 1 (taskset), so the companion's
+# latency is one core's; RTF=F runs the simulator at F simulated seconds per second (e.g. 0.5 at 720p when
+# rendering cannot keep up in real time).
 # Writes OUT/sim (truth, summary.json with the joined two-process metrics), OUT/follow (the companion's
 # outputs) and OUT/lockstep, and prints one line per run. Needs a built tree (build/release).
 set -euo pipefail
@@ -15,17 +18,21 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BIN="${SKYTRACK_BIN:-$ROOT/build/release/apps/skytrack/skytrack}"
 MAV_PORT=$((20000 + ($$ % 20000)))
 VID_PORT=$((MAV_PORT + 2))
+SIM_PIN=()
+FOLLOW_PIN=()
+if [ "${PIN:-0}" = 1 ]; then SIM_PIN=(taskset -c 0); FOLLOW_PIN=(taskset -c 1); fi
+RTF="${RTF:-1}"
 SC=()
 [ -n "$SCENARIO" ] && SC=(--scenario "$SCENARIO")
 rm -rf "$OUT" && mkdir -p "$OUT"
-"$BIN" sim "${SC[@]}" --seed "$SEED" --duration "$DURATION" --autopilot "$AUTOPILOT" \
+"${SIM_PIN[@]}" "$BIN" sim "${SC[@]}" --seed "$SEED" --duration "$DURATION" --autopilot "$AUTOPILOT" --real-time-factor "$RTF" \
   --mavlink "udpout://127.0.0.1:$MAV_PORT" --video-out "udp://127.0.0.1:$VID_PORT" \
   --output "$OUT/sim" --companion-log "$OUT/follow" -q > "$OUT/sim.out" 2> "$OUT/sim.err" &
 SIM=$!
 for _ in $(seq 1 100); do [ -f "$OUT/sim/companion.yaml" ] && break; sleep 0.1; done
 # The companion stops 4 s before the simulator so that its log is complete when the simulator joins it.
-"$BIN" follow --vehicle "udp://127.0.0.1:$MAV_PORT" --video "udp://:$VID_PORT" --arm --config "$OUT/sim/companion.yaml" \
-  --duration "$(python3 -c "print(max(1.0, $DURATION - 4))")" --output "$OUT/follow" -q > "$OUT/follow.out" 2> "$OUT/follow.err"
+"${FOLLOW_PIN[@]}" "$BIN" follow --vehicle "udp://127.0.0.1:$MAV_PORT" --video "udp://:$VID_PORT" --arm --config "$OUT/sim/companion.yaml" \
+  --duration "$(python3 -c "print(max(1.0, $DURATION / $RTF - 4))")" --output "$OUT/follow" -q > "$OUT/follow.out" 2> "$OUT/follow.err"
 wait "$SIM"
 "$BIN" sim "${SC[@]}" --seed "$SEED" --duration "$DURATION" --no-video --no-plots -q --output "$OUT/lockstep" > "$OUT/lockstep.out" 2>&1
 python3 - "$OUT" <<'PY'
