@@ -733,7 +733,9 @@ void add_sim_command(CLI::App& app, CommandRun& run) {
   cmd->add_option("--autopilot", opt->autopilot, "With --mavlink: behave like px4 or ardupilot (ArduCopter)")
       ->check(CLI::IsMember({"px4", "ardupilot"}))
       ->needs(mav);
-  cmd->add_option("--real-time-factor", opt->real_time_factor, "With --mavlink: simulated seconds per second")
+  cmd->add_option("--real-time-factor", opt->real_time_factor,
+                  "With --mavlink: simulated seconds per second (1 for `skytrack follow`, which dates telemetry by the "
+                  "autopilot's clock)")
       ->check(CLI::Range(0.01, 100.0))
       ->needs(mav);
   cmd->add_option("--companion-log", opt->companion_log,
