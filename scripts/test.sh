@@ -26,7 +26,7 @@ if [ "$asan_tests" = all ]; then
 else
   # shellcheck disable=SC2086
   PRESET=asan scripts/build.sh $asan_tests
-  ctest --preset asan  # only the built executables' tests are discovered
+  ctest --preset asan -E '_NOT_BUILT$'  # the others' executables are not built (CTest's placeholders)
 fi
 echo "test: the asan build and tests took $(( $(date +%s) - start )) s"
 # Every fuzz target: its seed corpus replayed (a failing seed input fails the tests), then 20 s of

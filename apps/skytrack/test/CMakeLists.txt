@@ -27,9 +27,10 @@ skytrack_add_test(NAME skytrack_bench_cli_test
 target_compile_definitions(skytrack_bench_cli_test PRIVATE SKYTRACK_BIN="$<TARGET_FILE:skytrack>")
 add_dependencies(skytrack_bench_cli_test skytrack)
 
-# Two processes over MAVLink and RTP on loopback in real time (about 25 s each): serial, so that the CPU
-# they need is their own. KILL: the vehicle's failsafe holds it; TERM: follow releases it to hold.
-foreach(sig KILL TERM)
+# Two processes over MAVLink and RTP on loopback in real time (about 25 s each, FLY 70 s): serial, so that
+# the CPU they need is their own. KILL: the vehicle's failsafe holds it; TERM: follow releases it to hold;
+# FLY: 64 s of the default scenario with the target in view >= 98 % and every occlusion re-acquired.
+foreach(sig KILL TERM FLY)
   add_test(NAME skytrack_two_process_${sig}_test
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_process_test.sh $<TARGET_FILE:skytrack> ${CMAKE_CURRENT_BINARY_DIR}/two_process_${sig} ${sig})
   set_tests_properties(skytrack_two_process_${sig}_test PROPERTIES RUN_SERIAL TRUE TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS realtime)

@@ -4,10 +4,12 @@
 # `skytrack follow` (the onboard job); then `skytrack follow` is stopped mid-flight:
 #   KILL: SIGKILL, no chance to release the vehicle: the emulated vehicle must hold by its own
 #         offboard-loss failsafe (PX4's COM_OF_LOSS_T), not fly on;
-#   TERM: SIGTERM (as Ctrl-C): follow switches the vehicle to hold itself before it exits (no failsafe).
+#   TERM: SIGTERM (as Ctrl-C): follow switches the vehicle to hold itself before it exits (no failsafe);
+#   FLY:  follow flies the default scenario for 64 s and ends by itself; the target must stay in view
+#         >= 98 % of the time with every occlusion re-acquired, as in the lockstep run.
 # Checks: the companion connected, armed, switched to OFFBOARD, got the operator's selection over
 # MAVLink, tracked the frames it received, and the vehicle ended in AUTO.LOITER at rest.
-# Usage: two_process_test.sh SKYTRACK_BIN WORK_DIR KILL|TERM. Exit 77: skipped (GStreamer's H.264 plugins missing).
+# Usage: two_process_test.sh SKYTRACK_BIN WORK_DIR KILL|TERM|FLY. Exit 77: skipped (GStreamer's H.264 plugins missing).
 set -euo pipefail
 BIN="$1"
 WORK="$2"
@@ -25,18 +27,24 @@ VID_PORT=$((MAV_PORT + 2))
 SIM=$!
 # The companion set-up is written before the flight starts.
 for _ in $(seq 1 100); do [ -f "$WORK/sim/companion.yaml" ] && break; sleep 0.1; done
+FOLLOW_DURATION=()
+[ "$SIGNAL" = FLY ] && FOLLOW_DURATION=(--duration 64)
 "$BIN" follow --vehicle "udp://127.0.0.1:$MAV_PORT" --video "udp://:$VID_PORT" --arm --config "$WORK/sim/companion.yaml" \
-  --output "$WORK/follow" -q > "$WORK/follow.out" 2> "$WORK/follow.err" &
+  "${FOLLOW_DURATION[@]}" --output "$WORK/follow" -q > "$WORK/follow.out" 2> "$WORK/follow.err" &
 FOLLOW=$!
-# Until the companion has tracked 150 frames (5 s at 30 Hz), however long the start takes on a loaded machine.
-for _ in $(seq 1 600); do
-  [ -f "$WORK/follow/pipeline_frames.csv" ] && [ "$(grep -c tracking "$WORK/follow/pipeline_frames.csv" || true)" -ge 150 ] && break
-  kill -0 "$FOLLOW" 2>/dev/null || break
-  sleep 0.1
-done
-kill -0 "$FOLLOW" || { echo "FAIL: skytrack follow ended early:"; tail -5 "$WORK/follow.err"; kill "$SIM"; exit 1; }
-kill "-$SIGNAL" "$FOLLOW"
-wait "$FOLLOW" 2>/dev/null || true
+if [ "$SIGNAL" = FLY ]; then
+  wait "$FOLLOW" || { echo "FAIL: skytrack follow failed:"; tail -5 "$WORK/follow.err"; kill "$SIM"; exit 1; }
+else
+  # Until the companion has tracked 150 frames (5 s at 30 Hz), however long the start takes on a loaded machine.
+  for _ in $(seq 1 600); do
+    [ -f "$WORK/follow/pipeline_frames.csv" ] && [ "$(grep -c tracking "$WORK/follow/pipeline_frames.csv" || true)" -ge 150 ] && break
+    kill -0 "$FOLLOW" 2>/dev/null || break
+    sleep 0.1
+  done
+  kill -0 "$FOLLOW" || { echo "FAIL: skytrack follow ended early:"; tail -5 "$WORK/follow.err"; kill "$SIM"; exit 1; }
+  kill "-$SIGNAL" "$FOLLOW"
+  wait "$FOLLOW" 2>/dev/null || true
+fi
 # The vehicle's answer to the companion's end takes 1 s (the failsafe) and then it slows down: 4 s, then
 # the simulator is stopped as Ctrl-C would (it writes everything it recorded).
 sleep 4
@@ -57,6 +65,12 @@ check(st["selection_acked"], "the operator's selection (MAV_CMD_CAMERA_TRACK_REC
 check(st["armed"], "the vehicle was armed")
 if signal == "KILL":
     check(st["failsafes"] >= 1, f"the offboard-loss failsafe fired after the companion died ({st['failsafes']})")
+elif signal == "FLY":
+    f = json.load(open(f"{work}/follow/summary.json"))
+    check(f["ended_by"] == "end" and f["released_to_hold"] == "accepted", "follow ended after 64 s and released the vehicle to hold")
+    check(tp.get("scored_until_s", 0) >= 60, f"at least 60 s were flown and scored ({tp.get('scored_until_s', 0):.1f} s)")
+    check(tp.get("target_in_view_fraction", 0) >= 0.98, f"the target stayed in view ({tp.get('target_in_view_fraction', 0):.3f} >= 0.98)")
+    check(tp.get("reacquired_occlusions", -1) == tp.get("occlusions", -2), f"every occlusion was re-acquired ({tp.get('reacquired_occlusions')}/{tp.get('occlusions')})")
 else:
     f = json.load(open(f"{work}/follow/summary.json"))
     check(f["ended_by"] == "signal 15", f"follow stopped on SIGTERM ({f['ended_by']})")
