@@ -11,10 +11,9 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib                    # success/precision plots; python3 also runs the MAVLink generator
   libsodium-dev                                 # MAVLink 2 message signing (SHA-256)
-  libavcodec-dev libavutil-dev libswscale-dev   # AR.Drone 2.0 video: H.264 decoding of the PaVE frames
   clang-14 libclang-rt-14-dev                   # libFuzzer targets (scripts/fuzz.sh)
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri  # simulator: headless OpenGL on EGL (Mesa llvmpipe)
-  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev  # video: the H.264 RTP sender (libx264 through libavcodec, RTP muxer; swscale is not used yet)
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev  # video: the H.264 RTP sender (libx264 through libavcodec, RTP muxer); the AR.Drone's PaVE frames decoded
   # video: the H.264 RTP receiver, decoded by OpenCV's GStreamer backend (udpsrc ! rtph264depay ! avdec_h264 ! appsink):
   # udpsrc, rtph264depay from -good, avdec_h264 from -libav, videoconvert and appsink from -base; -bad
   # (h264parse) and -tools (gst-launch-1.0, gst-inspect-1.0) to look at a stream by hand
