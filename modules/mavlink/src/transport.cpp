@@ -182,18 +182,19 @@ Status write_all(int fd, bool socket, std::span<const uint8_t> bytes, std::chron
   return {};
 }
 
-// tcp://HOST:PORT: one connection; once the peer closed, every call reports it (reopen to reconnect).
-class TcpClientTransport final : public Transport {
+// A byte stream on one file descriptor (a TCP connection or a tty): whole writes within the send time-out,
+// reads of what is there; once the other end closed, every call reports it (reopen the URL to reconnect).
+class FdStreamTransport : public Transport {
  public:
-  TcpClientTransport(int fd, std::string name, const OpenOptions& options)
-      : fd_(fd), name_(std::move(name)), options_(options) {}
-  ~TcpClientTransport() override { ::close(fd_); }
-  TcpClientTransport(const TcpClientTransport&) = delete;
-  TcpClientTransport& operator=(const TcpClientTransport&) = delete;
+  FdStreamTransport(int fd, std::string name, const OpenOptions& options, bool socket, std::string closed_text)
+      : fd_(fd), name_(std::move(name)), options_(options), socket_(socket), closed_text_(std::move(closed_text)) {}
+  ~FdStreamTransport() override { ::close(fd_); }
+  FdStreamTransport(const FdStreamTransport&) = delete;
+  FdStreamTransport& operator=(const FdStreamTransport&) = delete;
 
   Status send(std::span<const uint8_t> bytes) override {
     if (closed_) return closed_error();
-    return write_all(fd_, true, bytes, options_.send_timeout, name_, closed_);
+    return write_all(fd_, socket_, bytes, options_.send_timeout, name_, closed_);
   }
 
   Result<std::vector<uint8_t>> receive(std::chrono::milliseconds timeout) override {
@@ -211,21 +212,30 @@ class TcpClientTransport final : public Transport {
 
   [[nodiscard]] bool datagrams() const override { return false; }
 
-  [[nodiscard]] uint16_t local_port() const override {
-    sockaddr_in addr{};
-    socklen_t len = sizeof(addr);
-    if (::getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len) != 0) return 0;
-    return ntohs(addr.sin_port);
-  }
+ protected:
+  [[nodiscard]] int fd() const { return fd_; }
 
  private:
-  [[nodiscard]] Error closed_error() const {
-    return make_error(ErrorCode::kIoError, name_ + ": the peer closed the connection (reopen the URL to reconnect)");
-  }
+  [[nodiscard]] Error closed_error() const { return make_error(ErrorCode::kIoError, name_ + ": " + closed_text_); }
   int fd_;
   std::string name_;
   OpenOptions options_;
+  bool socket_;
+  std::string closed_text_;
   bool closed_ = false;
+};
+
+// tcp://HOST:PORT: one connection; once the peer closed, every call reports it (reopen to reconnect).
+class TcpClientTransport final : public FdStreamTransport {
+ public:
+  TcpClientTransport(int fd, std::string name, const OpenOptions& options)
+      : FdStreamTransport(fd, std::move(name), options, true, "the peer closed the connection (reopen the URL to reconnect)") {}
+  [[nodiscard]] uint16_t local_port() const override {
+    sockaddr_in addr{};
+    socklen_t len = sizeof(addr);
+    if (::getsockname(fd(), reinterpret_cast<sockaddr*>(&addr), &len) != 0) return 0;
+    return ntohs(addr.sin_port);
+  }
 };
 
 // tcpin://[HOST]:PORT: accepts one client at a time; when it leaves, one Error, then the next client.
@@ -308,43 +318,11 @@ class TcpListenTransport final : public Transport {
 };
 
 // serial://PATH[:BAUD]: a tty in raw 8N1 without flow control.
-class SerialTransport final : public Transport {
+class SerialTransport final : public FdStreamTransport {
  public:
   SerialTransport(int fd, std::string name, const OpenOptions& options)
-      : fd_(fd), name_(std::move(name)), options_(options) {}
-  ~SerialTransport() override { ::close(fd_); }
-  SerialTransport(const SerialTransport&) = delete;
-  SerialTransport& operator=(const SerialTransport&) = delete;
-
-  Status send(std::span<const uint8_t> bytes) override {
-    if (closed_) return closed_error();
-    return write_all(fd_, false, bytes, options_.send_timeout, name_, closed_);
-  }
-
-  Result<std::vector<uint8_t>> receive(std::chrono::milliseconds timeout) override {
-    if (closed_) return closed_error();
-    std::vector<uint8_t> buf;
-    std::string error;
-    switch (read_some(fd_, timeout, buf, error, name_)) {
-      case StreamRead::kData: return buf;
-      case StreamRead::kNothing: return std::vector<uint8_t>{};
-      case StreamRead::kClosed: closed_ = true; return closed_error();
-      case StreamRead::kError: break;
-    }
-    return make_error(ErrorCode::kIoError, error);
-  }
-
-  [[nodiscard]] bool datagrams() const override { return false; }
+      : FdStreamTransport(fd, std::move(name), options, false, "the device hung up (unplugged or closed on the other side)") {}
   [[nodiscard]] uint16_t local_port() const override { return 0; }
-
- private:
-  [[nodiscard]] Error closed_error() const {
-    return make_error(ErrorCode::kIoError, name_ + ": the device hung up (unplugged or closed on the other side)");
-  }
-  int fd_;
-  std::string name_;
-  OpenOptions options_;
-  bool closed_ = false;
 };
 
 std::optional<speed_t> termios_speed(uint32_t baud) {
